@@ -1,0 +1,31 @@
+# Two commands do everything on a fresh machine:  `make run`  and  `make test`.
+PY ?= python3
+VENV ?= .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: setup run test sweep tables figures bench clean
+
+$(STAMP): pyproject.toml constraints.txt
+	$(PY) -m venv $(VENV)
+	$(BIN)/pip install -q --upgrade pip
+	$(BIN)/pip install -q -c constraints.txt torch==2.13.0
+	$(BIN)/pip install -q -c constraints.txt -e '.[test]'
+	touch $(STAMP)
+
+setup: $(STAMP)
+
+run: $(STAMP)  ## one episode of the full method in the randomised-obstacle office
+	WANDB_MODE=$${WANDB_MODE:-offline} $(BIN)/python run.py method=odg_full env=randobs $(ARGS)
+
+test: $(STAMP)  ## the whole test suite (what CI runs)
+	WANDB_MODE=disabled $(BIN)/python -m pytest $(ARGS)
+
+sweep: $(STAMP)  ## the paper protocol: 4 methods x 2 envs x 3 paths x 3 seeds, 2 local workers
+	$(BIN)/python run.py -m +sweep=paper hydra/launcher=joblib $(ARGS)
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/bench_geometry.py
+
+clean:
+	rm -rf $(VENV) outputs multirun
