@@ -1,0 +1,38 @@
+# odg: one episode (python run.py method=odg_full env=randobs) or a multirun of them (-m).
+# Every group below is a registry: each option names its class/function with _target_.
+defaults:
+  - env: noobs
+  - guidance: none            # set by the method
+  - selector: none            # set by the method
+  - method: odg_full
+  - policy: nomad_sim
+  - robot: turtlebot4
+  - camera: oakd
+  - mapper: overhead
+  - planner: grid
+  - segmenter: rdp
+  - logger: local
+  - episode: default
+  - override hydra/job_logging: none
+  - override hydra/hydra_logging: none
+  - _self_
+
+path: 1          # 1-based index into env.paths
+seed: 0          # episode seed: diffusion noise (and odometry noise, if enabled)
+sweep_name: ${now:%Y-%m-%d_%H-%M-%S}
+resume: true     # skip an episode whose complete record (same config hash) already exists
+plot: true       # write trajectory.png
+
+hydra:
+  run:
+    dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${method.name}_${env.name}_p${path}_s${seed}
+  sweep:
+    dir: multirun/${sweep_name}
+    subdir: ${hydra.job.override_dirname}
+  job:
+    chdir: false
+    config:
+      override_dirname:
+        kv_sep: "="
+        item_sep: ","
+        exclude_keys: [sweep_name, resume, plot, hydra.launcher.n_jobs, logger]

@@ -1,0 +1,2 @@
+# Records and PNGs in the run directory only.
+wandb: false

@@ -1,0 +1,2 @@
+# Pass-through: the desired path direction is used unchanged (ablation odg_noca).
+_target_: odg.selection.passthrough.PassThroughSelector

@@ -1,0 +1,31 @@
+# Training of the shipped sim checkpoint (python runners/train_policy.py [key=value ...]).
+# Defaults follow NoMaD's train/config/nomad.yaml where it applies (goal_mask_prob 0.5,
+# alpha 1e-4, AdamW, cosine schedule with warm-up, EMA power 0.75, 10 diffusion steps,
+# context 3, horizon 8, 96x96 frames). Deviations, all forced by 2 CPU cores:
+#   arch: EfficientNet width/depth 0.35 (same module tree; DESIGN §5 measured ~1 s/step at batch 32)
+#   steps/lr: NoMaD trains far longer at lr 1e-4; our short runs use lr 3e-4 (see README).
+dataset: data/sim_dataset.npz
+out_dir: checkpoints/train
+export: odg/assets/nomad_sim.pth
+arch: {width_coefficient: 0.35, depth_coefficient: 0.35}
+steps: 2000
+batch_size: 32
+lr: 3.0e-4
+weight_decay: 0.01
+warmup_steps: 100
+alpha: 1.0e-4
+goal_mask_prob: 0.5
+ema_power: 0.75
+num_diffusion_iters: 10
+val_fraction: 0.05
+val_every: 200
+save_every: 100
+max_minutes: 0
+seed: 0
+threads: 2
+max_v: 0.31
+rate_hz: 4.0
+hydra:
+  run: {dir: "${out_dir}/hydra"}
+  output_subdir: null
+  job: {chdir: false}

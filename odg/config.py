@@ -1,0 +1,109 @@
+"""Config layer: OmegaConf resolvers and building the episode's parts from a composed config.
+
+Config groups are the registry: every option names its class or function with ``_target_``
+and :func:`hydra.utils.instantiate` builds it, so a new guidance variant, selector or
+environment is one class (or none) plus one YAML file.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+from omegaconf import DictConfig, OmegaConf
+
+from odg.errors import OdgError
+
+ASSETS = Path(__file__).resolve().parent / "assets"
+REPO_ROOT = Path(__file__).resolve().parents[1]
+CONF_DIR = REPO_ROOT / "conf"
+
+
+def register_resolvers() -> None:
+    if not OmegaConf.has_resolver("odg_asset"):
+        OmegaConf.register_new_resolver("odg_asset", lambda name: str(ASSETS / name))
+
+
+register_resolvers()
+
+# keys that do not change an episode's result (excluded from its hash)
+_NON_RESULT_KEYS = ("hydra", "logger", "resume", "plot", "sweep_name")
+
+
+def config_hash(cfg: DictConfig) -> str:
+    """Stable hash of everything that determines an episode's result."""
+    node = OmegaConf.to_container(cfg, resolve=True)
+    for k in _NON_RESULT_KEYS:
+        node.pop(k, None)
+    blob = json.dumps(node, sort_keys=True, default=str)
+    return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
+@dataclass
+class Parts:
+    layout: Any
+    guidance: Any
+    selector: Any
+    planner: Callable
+    segmenter: Callable
+    mapper: Callable
+    bev: Callable
+    robot: Any
+    camera: Any
+    settings: Any
+
+
+def _instantiate(node: DictConfig, group: str) -> Any:
+    from hydra.errors import InstantiationException
+    from hydra.utils import instantiate
+
+    try:
+        return instantiate(node)
+    except InstantiationException as e:
+        cause = e.__cause__ or e
+        raise OdgError(f"{group}: cannot build {node.get('_target_', '?')}: {str(cause).splitlines()[0]}") from None
+
+
+def build_parts(cfg: DictConfig) -> Parts:
+    """Instantiate every part of an episode from a composed config."""
+    from odg.eval.episode import EpisodeSettings
+    from odg.sim.layout import layout_from_cfg
+    from odg.sim.odometry import OdometryNoise
+
+    layout = layout_from_cfg(cfg.env)
+    ep = OmegaConf.to_container(cfg.episode, resolve=True)
+    noise = OdometryNoise(**(ep.pop("odometry_noise", None) or {}))
+    try:
+        settings = EpisodeSettings(odometry_noise=noise, **ep)
+    except TypeError as e:
+        raise OdgError(f"episode: {e}") from None
+    return Parts(
+        layout=layout,
+        guidance=_instantiate(cfg.guidance, "guidance"),
+        selector=_instantiate(cfg.selector, "selector"),
+        planner=_instantiate(cfg.planner, "planner"),
+        segmenter=_instantiate(cfg.segmenter, "segmenter"),
+        mapper=_instantiate(cfg.mapper.overhead, "mapper.overhead"),
+        bev=_instantiate(cfg.mapper.bev, "mapper.bev"),
+        robot=_instantiate(cfg.robot, "robot"),
+        camera=_instantiate(cfg.camera, "camera"),
+        settings=settings,
+    )
+
+
+def load_policy(cfg: DictConfig, robot, rate_hz: float):
+    """A :class:`~odg.policy.runtime.PolicyRunner` for ``cfg.policy``."""
+    from odg.errors import CheckpointError
+    from odg.policy.checkpoint import load_nomad
+    from odg.policy.runtime import PolicyRunner
+
+    pc = cfg.policy
+    path = None if OmegaConf.is_missing(pc, "checkpoint") else pc.get("checkpoint")
+    if path is None:
+        raise CheckpointError(f"policy={pc.name}: set policy.checkpoint=/path/to/nomad.pth")
+    model = load_nomad(path)
+    return PolicyRunner(model, num_samples=int(pc.num_samples), num_diffusion_iters=int(pc.num_diffusion_iters),
+                        max_v=robot.max_v, rate_hz=rate_hz, threads=pc.get("threads"))

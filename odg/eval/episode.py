@@ -1,0 +1,279 @@
+"""One episode of DESIGN §1: map once, plan, segment, then the 4 Hz guided control loop.
+
+:func:`prepare_scene` builds the world, captures the overhead depth (before any post-map
+obstacle exists), maps, plans every path of the layout, places the post-map obstacles on the
+planned routes and computes the true shortest path ℓ. :func:`run_episode` drives the robot until
+it is within ``stop_radius`` of the goal (by its own odometry) or the time budget runs out; the
+same rule holds for every method. Everything between is a plain call on arrays.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections import defaultdict
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+import torch
+
+from odg.control.pd import pd_control
+from odg.errors import OdgError, PlanningError
+from odg.guidance.base import CostGuidance, GuidanceTarget
+from odg.mapping.bev import traversability_bev
+from odg.mapping.grid import OCCUPIED, UNKNOWN, OccupancyGrid
+from odg.mapping.overhead import overhead_occupancy
+from odg.planning.global_planner import inflated_costmap, plan_path, shortest_path_length
+from odg.planning.segment import Segmentation, segment_path
+from odg.planning.waypoints import ActiveWaypointTracker, body_direction
+from odg.policy.runtime import PolicyRunner
+from odg.eval.metrics import EpisodeMetrics, compute_metrics
+from odg.sim.groundtruth import scene_grid
+from odg.sim.layout import Layout, Obstacle
+from odg.sim.obstacles import place_random_obstacles
+from odg.sim.odometry import Odometry, OdometryNoise
+from odg.sim.world import DepthFrame, OnboardCameraSpec, RobotSpec, World
+
+
+@dataclass(frozen=True)
+class EpisodeSettings:
+    """Episode rules. The default time budget is ``budget_factor * ℓ / max_v + budget_offset_s``:
+    ℓ / max_v is the time a robot at full speed needs on the shortest path; the factor 2 and
+    10 s allow for turning on the spot and for detours around unmapped obstacles."""
+
+    rate_hz: float = 4.0
+    stop_radius: float = 0.2
+    success_radius: float = 0.5
+    time_budget_s: float | None = None
+    budget_factor: float = 2.0
+    budget_offset_s: float = 10.0
+    waypoint_index: int = 2  # NoMaD deployment: waypoint 2 of the chosen sample
+    sample_selection: str = "first"  # "first" (NoMaD explore: sample 0) or "aligned" (best cos to d)
+    physics_hz: float = 60.0
+    odometry_noise: OdometryNoise = OdometryNoise()
+
+    def __post_init__(self):
+        if not self.rate_hz > 0:
+            raise OdgError(f"episode.rate_hz must be > 0, got {self.rate_hz}")
+        if self.time_budget_s is not None and not self.time_budget_s > 0:
+            raise OdgError(f"episode.time_budget_s must be > 0 (or null for the default), got {self.time_budget_s}")
+        if self.sample_selection not in ("first", "aligned"):
+            raise OdgError(f"episode.sample_selection must be 'first' or 'aligned', got {self.sample_selection!r}")
+
+
+def _fuse(grids: list[OccupancyGrid]) -> OccupancyGrid:
+    """Grids on one raster fused: occupied wins, any observer's free fills unknown."""
+    g = grids[0].grid.copy()
+    for other in grids[1:]:
+        o = other.grid
+        g = np.where((g == OCCUPIED) | (o == OCCUPIED), OCCUPIED, np.where(g == UNKNOWN, o, g)).astype(np.int8)
+    return OccupancyGrid(g, grids[0].origin_xy, grids[0].resolution)
+
+
+@dataclass
+class Scene:
+    layout: Layout
+    path_index: int
+    world: World
+    overhead: list[DepthFrame]
+    grid: OccupancyGrid
+    planned: list[np.ndarray]  # dense planned path of every layout path
+    segmentation: Segmentation  # of this episode's path
+    post_map: list[Obstacle]
+    true_free: np.ndarray  # cells the robot centre may occupy on the true scene
+    true_grid: OccupancyGrid
+    shortest_path_m: float
+    timings: dict = field(default_factory=dict)
+
+    @property
+    def start(self) -> np.ndarray:
+        s = self.layout.path(self.path_index).start
+        return np.array([s[0], s[1], math.radians(s[2])])
+
+    @property
+    def goal(self) -> np.ndarray:
+        return np.asarray(self.layout.path(self.path_index).goal, dtype=np.float64)
+
+
+def build_map(world: World, mapper: Callable = overhead_occupancy) -> tuple[list[DepthFrame], OccupancyGrid]:
+    """Capture every overhead camera once and fuse their grids over the room (+ walls)."""
+    room = world.layout.room
+    t = room.wall_thickness
+    bounds = (-t, -t, room.size[0] + t, room.size[1] + t)
+    frames = [world.capture_overhead(i) for i in range(len(world.layout.overhead_cameras))]
+    grids = [mapper(f.depth, f.intrinsics, f.calibration, bounds=bounds) for f in frames]
+    return frames, _fuse(grids)
+
+
+def prepare_scene(
+    layout: Layout,
+    path_index: int,
+    planner: Callable = plan_path,
+    segmenter: Callable = segment_path,
+    mapper: Callable = overhead_occupancy,
+    robot: RobotSpec = RobotSpec(),
+    camera: OnboardCameraSpec = OnboardCameraSpec(),
+    physics_hz: float = 60.0,
+) -> Scene:
+    """World, overhead map, plans, segmentation, post-map obstacles and ℓ for one episode."""
+    layout.path(path_index)  # validates the index
+    tm = {}
+    t0 = time.perf_counter()
+    world = World(layout, robot=robot, onboard=camera, physics_hz=physics_hz)
+    try:
+        t1 = time.perf_counter()
+        frames, grid = build_map(world, mapper)
+        tm["mapping_s"] = time.perf_counter() - t1
+        t1 = time.perf_counter()
+        planned = []
+        for k, p in enumerate(layout.paths, start=1):
+            try:
+                planned.append(planner(grid, p.start[:2], p.goal).points)
+            except PlanningError as e:
+                if k == path_index or layout.post_map_obstacles.random.count:
+                    raise PlanningError(f"{layout.source}: path {k}: {e}") from None
+                planned.append(np.array([p.start[:2], p.goal]))  # other paths only seed obstacles
+        tm["planning_s"] = time.perf_counter() - t1
+        seg = segmenter(planned[path_index - 1])
+
+        def true_free_of(extra) -> tuple[np.ndarray, OccupancyGrid]:
+            tg = scene_grid(layout, extra)
+            cm = inflated_costmap(tg, robot_radius=robot.radius, unknown_is_lethal=True)
+            return cm.clearance_m >= robot.radius, tg
+
+        def all_reachable(extra) -> bool:
+            free, tg = true_free_of(extra)
+            try:
+                for p in layout.paths:
+                    shortest_path_length(free, tg.resolution, tg.origin_xy, p.start[:2], p.goal)
+            except PlanningError:
+                return False
+            return True
+
+        post = list(layout.post_map_obstacles.fixed) + place_random_obstacles(layout, planned, all_reachable)
+        world.add_post_map_obstacles(post)
+        free, tg = true_free_of(post)
+        p = layout.path(path_index)
+        try:
+            ell = shortest_path_length(free, tg.resolution, tg.origin_xy, p.start[:2], p.goal)
+        except PlanningError as e:
+            raise PlanningError(f"{layout.source}: path {path_index} on the true scene: {e}") from None
+        tm["scene_s"] = time.perf_counter() - t0
+        return Scene(layout, path_index, world, frames, grid, planned, seg, post, free, tg, ell, tm)
+    except BaseException:
+        world.close()
+        raise
+
+
+@dataclass
+class EpisodeResult:
+    metrics: EpisodeMetrics
+    trajectory: np.ndarray  # (N, 3) true poses at the policy rate, start included
+    odometry: np.ndarray  # (N, 3) odometry poses
+    steps: int
+    sim_time_s: float
+    wall_time_s: float
+    time_budget_s: float
+    stopped: bool  # reached the stop radius (by odometry) before the budget ran out
+    selector_fallbacks: int
+    stage_ms: dict  # median per-stage latency over the control cycles
+    log: dict  # per-step diagnostics (desired and selected directions, chosen waypoints)
+
+
+def choose_sample(positions_m: np.ndarray, direction: np.ndarray, rule: str, waypoint_index: int) -> int:
+    """Index of the executed sample: 0 as NoMaD's explore, or the one whose chosen waypoint is
+    best aligned (cosine) with the desired direction."""
+    if rule == "first":
+        return 0
+    wp = positions_m[:, waypoint_index]
+    cos = wp @ direction / (np.linalg.norm(wp, axis=1) + 1e-9)
+    return int(np.argmax(cos))
+
+
+def run_episode(
+    scene: Scene,
+    policy: PolicyRunner,
+    guidance: CostGuidance,
+    selector,
+    settings: EpisodeSettings = EpisodeSettings(),
+    seed: int = 0,
+    bev: Callable = traversability_bev,
+) -> EpisodeResult:
+    """The 4 Hz control loop of DESIGN §1 on a prepared scene."""
+    world = scene.world
+    robot = world.robot_spec
+    dt = 1.0 / settings.rate_hz
+    budget = settings.time_budget_s
+    if budget is None:
+        budget = settings.budget_factor * scene.shortest_path_m / robot.max_v + settings.budget_offset_s
+    max_steps = max(1, int(math.ceil(budget * settings.rate_hz - 1e-9)))
+    start, goal = scene.start, scene.goal
+    world.spawn_robot(*start)
+    odo = Odometry(start, settings.odometry_noise, seed=seed)
+    tracker = ActiveWaypointTracker(scene.segmentation.points, scene.segmentation.breakpoints)
+    gen = torch.Generator().manual_seed(int(seed))
+    policy.reset()
+    needs_bev = getattr(selector, "needs_bev", True)  # a pass-through selector needs no BEV
+    guided = guidance.active
+
+    traj, odom = [world.true_pose()], [odo.pose.copy()]
+    stage = defaultdict(list)
+    log = defaultdict(list)
+    collisions, in_contact, fallbacks = 0, False, 0
+    stopped = False
+    wall0 = time.perf_counter()
+    steps = 0
+    for steps in range(1, max_steps + 1):
+        pose = odo.pose
+        t = time.perf_counter()
+        active, _ = tracker.update(pose[:2])
+        d_hat = body_direction(pose, active)
+        frame = world.onboard_frame()
+        t1 = time.perf_counter()
+        stage["render"].append(t1 - t)
+        direction = d_hat
+        if needs_bev:
+            grid = bev(frame.depth.depth, frame.depth.intrinsics, frame.depth.calibration, robot_radius=robot.radius)
+            sel = selector.select(grid, d_hat)
+            direction = sel.direction
+            fallbacks += int(sel.fallback)
+        t2 = time.perf_counter()
+        stage["bev_select"].append(t2 - t1)
+        policy.observe(frame.rgb)
+        t3 = time.perf_counter()
+        stage["encode"].append(t3 - t2)
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        rel = active - pose[:2]
+        target = GuidanceTarget(direction=np.asarray(direction, dtype=np.float64),
+                                waypoint=np.array([c * rel[0] + s * rel[1], -s * rel[0] + c * rel[1]]),
+                                metres_per_unit=policy.metres_per_unit)
+        out = policy.act(gen, guidance.bind(target) if guided else None, guidance.guide_steps)
+        t4 = time.perf_counter()
+        stage["sample"].append(t4 - t3)
+        k = choose_sample(out.positions_m, target.direction, settings.sample_selection, settings.waypoint_index)
+        wp = out.positions_m[k, settings.waypoint_index]
+        v, w = pd_control(wp, dt=dt, max_v=robot.max_v, max_w=robot.max_w)
+        t5 = time.perf_counter()
+        stage["control"].append(t5 - t4)
+        res = world.step(v, w, dt)
+        stage["physics"].append(time.perf_counter() - t5)
+        odo.integrate(res.increments)
+        touching = bool(res.touched)
+        collisions += int(touching and not in_contact)
+        in_contact = touching
+        traj.append(world.true_pose())
+        odom.append(odo.pose.copy())
+        log["d_hat"].append(d_hat.tolist())
+        log["direction"].append(np.asarray(direction).tolist())
+        log["waypoint"].append(wp.tolist())
+        log["cmd"].append([v, w])
+        if np.hypot(*(odo.pose[:2] - goal)) <= settings.stop_radius:
+            stopped = True
+            break
+    wall = time.perf_counter() - wall0
+    traj_a, odom_a = np.asarray(traj), np.asarray(odom)
+    metrics = compute_metrics(traj_a[:, :2], goal, collisions, scene.shortest_path_m, settings.success_radius)
+    stage_ms = {k: float(np.median(v) * 1e3) for k, v in stage.items()}
+    stage_ms["cycle"] = float(sum(stage_ms[k] for k in ("render", "bev_select", "encode", "sample", "control")))
+    return EpisodeResult(metrics, traj_a, odom_a, steps, steps * dt, wall, budget, stopped, fallbacks, stage_ms, dict(log))

@@ -1,0 +1,242 @@
+"""Trajectory figures: paper Fig. 6 (all runs of one env + path) and per-episode plots.
+
+Everything is drawn on :class:`matplotlib.figure.Figure` objects with an Agg canvas attached, so
+no pyplot state or interactive backend is involved (``fig.savefig(path)`` works headless).
+
+Records are the ``episode.json`` dicts (see :func:`odg.eval.results.collect_records`); used keys:
+``method, env, path, seed, trajectory [[x, y, yaw], ...], planned_path [[x, y], ...],
+breakpoints [int, ...], start [x, y, yaw], goal [x, y], post_map_obstacles [[[x, y], ...], ...],
+success, closeness_m, path_length_m, collisions, spl``. Missing geometry is simply not drawn.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.colors import ListedColormap
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Polygon
+
+from odg.eval.results import METHOD_TEXT, ordered_methods
+
+#: Fixed method colours (paper Fig. 6): NoMaD pink, NaviDiffusor blue, ablation orange, full red.
+METHOD_COLORS: dict[str, str] = {
+    "nomad": "#e377c2",
+    "navidiffusor": "#1f77b4",
+    "odg_noca": "#ff7f0e",
+    "odg_full": "#d62728",
+}
+_EXTRA_COLORS = ("#9467bd", "#8c564b", "#17becf", "#bcbd22", "#7f7f7f")
+OBSTACLE_COLOR = "#6a3d9a"  # purple: distinct from the method colours and the grid greys
+PLANNED_COLOR = "#2ca02c"
+GOAL_COLOR = "#00a000"
+ENV_TITLE = {"noobs": "Env-NoObs", "randobs": "Env-RandObs"}
+# grid value + 1 -> colour: unknown (-1) grey, free (0) white, occupied (1) black
+GRID_CMAP = ListedColormap(["#b0b0b0", "#ffffff", "#000000"])
+
+
+def method_color(method: str, extra_index: int = 0) -> str:
+    return METHOD_COLORS.get(method, _EXTRA_COLORS[extra_index % len(_EXTRA_COLORS)])
+
+
+def _new_figure(figsize=(7.0, 6.0)) -> Figure:
+    fig = Figure(figsize=figsize, dpi=120)
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def _xy(a, ncol: int = 2) -> np.ndarray:
+    arr = np.asarray(a if a is not None else [], dtype=np.float64)
+    if arr.size == 0:
+        return np.zeros((0, ncol))
+    return arr.reshape(len(arr), -1)[:, :ncol]
+
+
+def draw_grid(ax, grid) -> None:
+    """Occupancy grid (white free, black occupied, grey unknown) in world coordinates."""
+    if grid is None:
+        return
+    vals = np.clip(np.asarray(grid.grid, dtype=np.int16) + 1, 0, 2)
+    ax.imshow(vals, origin="lower", extent=grid.extent, cmap=GRID_CMAP, vmin=0, vmax=2,
+              interpolation="nearest", zorder=0)
+
+
+def _unique_obstacles(records) -> list[np.ndarray]:
+    seen, out = set(), []
+    for r in records:
+        for poly in r.get("post_map_obstacles") or []:
+            p = _xy(poly)
+            if len(p) < 3:
+                continue
+            key = tuple(np.round(p, 4).ravel().tolist())
+            if key not in seen:
+                seen.add(key)
+                out.append(p)
+    return out
+
+
+def draw_obstacles(ax, records) -> bool:
+    """Filled post-map obstacle footprints (deduplicated over ``records``); True if any drawn."""
+    polys = _unique_obstacles(records)
+    for i, p in enumerate(polys):
+        ax.add_patch(Polygon(p, closed=True, facecolor=OBSTACLE_COLOR, edgecolor=OBSTACLE_COLOR,
+                             alpha=0.75, zorder=2, label="post-map obstacle" if i == 0 else None))
+    return bool(polys)
+
+
+def draw_plan(ax, record) -> None:
+    """Planned global path (dashed) with its RDP breakpoints, start A and goal B (green star)."""
+    plan = _xy(record.get("planned_path"))
+    if len(plan):
+        ax.plot(plan[:, 0], plan[:, 1], ls="--", lw=1.4, color=PLANNED_COLOR, zorder=3,
+                label="planned path")
+        bps = [int(i) for i in record.get("breakpoints") or [] if 0 <= int(i) < len(plan)]
+        if bps:
+            ax.plot(plan[bps, 0], plan[bps, 1], ls="none", marker="D", ms=4.5,
+                    mfc="white", mec=PLANNED_COLOR, mew=1.2, zorder=4, label="breakpoints")
+    start = record.get("start")
+    if start is not None and len(start) >= 2:
+        ax.plot(start[0], start[1], ls="none", marker="o", ms=8, mfc="#ffd92f", mec="black",
+                zorder=6, label="start A")
+        if len(start) >= 3 and math.isfinite(float(start[2])):
+            L = 0.35
+            ax.annotate("", xy=(start[0] + L * math.cos(start[2]), start[1] + L * math.sin(start[2])),
+                        xytext=(start[0], start[1]), zorder=6,
+                        arrowprops=dict(arrowstyle="->", color="black", lw=1.2))
+    goal = record.get("goal")
+    if goal is not None and len(goal) >= 2:
+        ax.plot(goal[0], goal[1], ls="none", marker="*", ms=16, mfc=GOAL_COLOR, mec="black",
+                mew=0.8, zorder=10, label="goal B")
+
+
+def _fmt(v, dec: int) -> str:
+    try:
+        f = float(v)
+    except (TypeError, ValueError):
+        return "?"
+    return f"{f:.{dec}f}" if math.isfinite(f) else "?"
+
+
+def termination_label(record) -> str:
+    return f"L={_fmt(record.get('path_length_m'), 2)} m, d={_fmt(record.get('closeness_m'), 2)} m"
+
+
+def draw_run(ax, record, color: str, *, annotate: bool = True, k: int = 0, n: int = 1,
+             lw: float = 1.6) -> None:
+    """One run's trajectory and its termination cross, annotated ``L=.. m, d=.. m``; the labels of
+    the ``n`` runs on one axes are fanned out vertically by the run index ``k`` (with leader lines)."""
+    traj = _xy(record.get("trajectory"))
+    if not len(traj):
+        return
+    ax.plot(traj[:, 0], traj[:, 1], color=color, lw=lw, alpha=0.9, zorder=5,
+            solid_capstyle="round")
+    end = traj[-1]
+    ax.plot(end[0], end[1], ls="none", marker="x", ms=8, mew=2.0, color=color, zorder=8)
+    if annotate:
+        dy = 8.0 * (k - (n - 1) / 2.0)
+        ax.annotate(termination_label(record), xy=(end[0], end[1]), xytext=(14, dy),
+                    textcoords="offset points", fontsize=6, color=color, zorder=9, va="center",
+                    bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.6),
+                    arrowprops=dict(arrowstyle="-", lw=0.5, color=color, shrinkA=0, shrinkB=2))
+
+
+def _limits(ax, grid, records) -> None:
+    if grid is not None:
+        x0, x1, y0, y1 = grid.extent
+    else:
+        pts = [np.zeros((0, 2))]
+        for r in records:
+            pts += [_xy(r.get("trajectory")), _xy(r.get("planned_path"))]
+            pts += [_xy([r[k]]) for k in ("start", "goal") if r.get(k) is not None]
+        allp = np.concatenate(pts)
+        if not len(allp):
+            return
+        (x0, y0), (x1, y1) = allp.min(0) - 0.5, allp.max(0) + 0.5
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+
+
+def plot_trajectories(ax, grid, records, *, annotate: bool = True, legend: bool = True,
+                      colors: dict[str, str] | None = None) -> None:
+    """Paper Fig. 6 panel on ``ax``: grid (may be None), post-map obstacles, planned path with
+    breakpoints, start, goal star, and every run of ``records`` (one env + path) in its method's
+    colour with an annotated termination cross. Methods are drawn in paper order, so the full
+    method (red) lies on top of its ablation (orange)."""
+    records = list(records)
+    colors = dict(METHOD_COLORS, **(colors or {}))
+    draw_grid(ax, grid)
+    draw_obstacles(ax, records)
+    if records:
+        draw_plan(ax, records[0])
+    methods = ordered_methods({r.get("method", "?") for r in records})
+    extra = 0
+    handles = []
+    k = 0
+    n = sum(1 for r in records if len(_xy(r.get("trajectory"))))
+    for m in methods:
+        if m in colors:
+            c = colors[m]
+        else:
+            c = method_color(m, extra)
+            extra += 1
+        runs = sorted((r for r in records if r.get("method", "?") == m), key=lambda r: r.get("seed", 0))
+        for r in runs:
+            draw_run(ax, r, c, annotate=annotate, k=k, n=n)
+            k += 1
+        handles.append(Line2D([], [], color=c, lw=2, label=f"{METHOD_TEXT.get(m, m)} (n={len(runs)})"))
+    _limits(ax, grid, records)
+    if legend:
+        h, _ = ax.get_legend_handles_labels()
+        extra_h = [Line2D([], [], ls="none", marker="x", color="black", mew=2, label="termination")]
+        ax.legend(handles=handles + h + extra_h, loc="best", fontsize=6.5, framealpha=0.85)
+
+
+def figure_for(env: str, path: int, records, grid) -> Figure:
+    """Fig. 6 for one env + path: all seeds of all methods in ``records`` with that env/path."""
+    sel = [r for r in records if r.get("env") == env and int(r.get("path", -1)) == int(path)]
+    fig = _new_figure()
+    ax = fig.add_subplot(1, 1, 1)
+    plot_trajectories(ax, grid, sel)
+    ax.set_title(f"{ENV_TITLE.get(env, env)} — Path {path}")
+    fig.tight_layout()
+    return fig
+
+
+def plot_episode(record, grid) -> Figure:
+    """One episode (e.g. its ``trajectory.png``): grid, obstacles, planned path, breakpoints,
+    start, goal star, trajectory, termination cross; title with method/env/path/seed and metrics."""
+    fig = _new_figure((6.0, 5.6))
+    ax = fig.add_subplot(1, 1, 1)
+    m = record.get("method", "?")
+    color = method_color(m)
+    draw_grid(ax, grid)
+    draw_obstacles(ax, [record])
+    draw_plan(ax, record)
+    draw_run(ax, record, color, annotate=True)
+    _limits(ax, grid, [record])
+    ax.set_title(
+        f"{m} | {record.get('env', '?')} | path {record.get('path', '?')} | seed {record.get('seed', '?')}\n"
+        f"success={bool(record.get('success'))}  d={_fmt(record.get('closeness_m'), 3)} m  "
+        f"L={_fmt(record.get('path_length_m'), 2)} m  collisions={record.get('collisions', '?')}  "
+        f"SPL={_fmt(record.get('spl'), 3)}",
+        fontsize=8)
+    h, _ = ax.get_legend_handles_labels()
+    h = [Line2D([], [], color=color, lw=2, label=METHOD_TEXT.get(m, m))] + h
+    ax.legend(handles=h, loc="best", fontsize=6.5, framealpha=0.85)
+    fig.tight_layout()
+    return fig
+
+
+def save_episode_figure(record, grid, out: str | Path) -> Path:
+    """:func:`plot_episode` saved to ``out`` (e.g. ``<episode_dir>/trajectory.png``)."""
+    out = Path(out)
+    fig = plot_episode(record, grid)
+    fig.savefig(out)
+    return out

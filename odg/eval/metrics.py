@@ -1,0 +1,81 @@
+"""Episode metrics (paper §4.1.2): success, goal closeness, collision, SPL.
+
+SPL follows habitat-lab / Anderson et al. 2018: ``SPL = S * l / max(p, l)`` with ``S`` the
+success indicator, ``l`` the shortest feasible path length on the true scene and ``p`` the
+travelled length (``S`` if both are 0; NaN if ``l`` is not finite).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+
+import numpy as np
+
+SUCCESS_RADIUS = 0.5
+
+
+def path_length(xy) -> float:
+    """Sum of step displacements of a trajectory ``xy`` (N, 2) (0 for N < 2)."""
+    p = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+    return float(np.hypot(*np.diff(p, axis=0).T).sum()) if len(p) > 1 else 0.0
+
+
+def spl(success: bool, shortest: float, travelled: float) -> float:
+    """``S * l / max(p, l)``."""
+    if not math.isfinite(shortest):
+        return float("nan")
+    if not success:
+        return 0.0
+    den = max(travelled, shortest)
+    return 1.0 if den <= 0 else float(shortest / den)
+
+
+@dataclass
+class EpisodeMetrics:
+    success: bool
+    closeness_m: float
+    collided: bool
+    collisions: int
+    spl: float
+    path_length_m: float
+    shortest_path_m: float
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def compute_metrics(
+    trajectory_xy,
+    goal_xy,
+    collisions: int,
+    shortest_path_m: float,
+    success_radius: float = SUCCESS_RADIUS,
+) -> EpisodeMetrics:
+    """Metrics of one episode: success iff the final position is within ``success_radius`` of the
+    goal (collisions do not matter); collided iff ``collisions > 0``."""
+    traj = np.asarray(trajectory_xy, dtype=np.float64).reshape(-1, 2)
+    if len(traj) == 0:
+        raise ValueError("trajectory is empty; record at least the start position")
+    closeness = float(np.hypot(*(traj[-1] - np.asarray(goal_xy, dtype=np.float64)[:2])))
+    success = closeness <= success_radius
+    p = path_length(traj)
+    return EpisodeMetrics(
+        success=bool(success),
+        closeness_m=closeness,
+        collided=int(collisions) > 0,
+        collisions=int(collisions),
+        spl=spl(success, float(shortest_path_m), p),
+        path_length_m=p,
+        shortest_path_m=float(shortest_path_m),
+    )
+
+
+def aggregate(episodes: list[EpisodeMetrics]) -> dict:
+    """Mean of every field over ``episodes`` (booleans -> rates; NaNs skipped) plus ``n``."""
+    out: dict = {"n": len(episodes)}
+    for f in fields(EpisodeMetrics):
+        vals = np.array([float(getattr(e, f.name)) for e in episodes], dtype=np.float64)
+        finite = vals[~np.isnan(vals)]
+        out[f.name] = float(finite.mean()) if finite.size else float("nan")
+    return out

@@ -1,0 +1,55 @@
+"""An episode's record (the JSON fields of DESIGN §7) and its files: map.npz, trajectory.png."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from omegaconf import DictConfig, OmegaConf
+
+from odg.eval.episode import EpisodeResult, Scene
+
+SCALARS = ("success", "closeness_m", "collided", "collisions", "spl", "path_length_m", "shortest_path_m")
+
+
+def build_record(cfg: DictConfig, config_hash: str, scene: Scene, result: EpisodeResult, wall_total_s: float) -> dict:
+    m = result.metrics.to_dict()
+    return {
+        "method": str(cfg.method.name),
+        "env": str(cfg.env.name),
+        "path": int(cfg.path),
+        "seed": int(cfg.seed),
+        **{k: m[k] for k in SCALARS},
+        "steps": int(result.steps),
+        "sim_time_s": float(result.sim_time_s),
+        "wall_time_s": float(result.wall_time_s),
+        "wall_total_s": float(wall_total_s),
+        "time_budget_s": float(result.time_budget_s),
+        "stopped": bool(result.stopped),
+        "selector_fallbacks": int(result.selector_fallbacks),
+        "start": scene.start.tolist(),
+        "goal": scene.goal.tolist(),
+        "trajectory": result.trajectory.tolist(),
+        "odometry": result.odometry.tolist(),
+        "planned_path": scene.segmentation.points.tolist(),
+        "breakpoints": [int(b) for b in scene.segmentation.breakpoints],
+        "headings_deg": [float(h) for h in (scene.segmentation.headings * 180.0 / 3.141592653589793)],
+        "post_map_obstacles": [o.footprint().tolist() for o in scene.post_map],
+        "stage_ms": result.stage_ms,
+        "scene_timings_s": scene.timings,
+        "log": result.log,
+        "config": OmegaConf.to_container(cfg, resolve=True),
+        "config_hash": config_hash,
+        "complete": True,
+    }
+
+
+def save_outputs(out_dir: Path, rec: dict, scene: Scene, plot: bool = True) -> None:
+    """map.npz and trajectory.png (written before the record, which marks completion)."""
+    tmp = out_dir / ".map.tmp.npz"
+    scene.grid.save_npz(tmp)
+    os.replace(tmp, out_dir / "map.npz")
+    if plot:
+        from odg.eval.figures_trajectories import save_episode_figure
+
+        save_episode_figure(rec, scene.grid, out_dir / "trajectory.png")

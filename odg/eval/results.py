@@ -1,0 +1,143 @@
+"""Collect episode records of a sweep directory into one results table.
+
+A Hydra multirun writes one subdirectory per episode (any depth below the sweep dir) holding an
+``episode.json``; only final records (``"complete": true``) are used.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import warnings
+from pathlib import Path
+
+import pandas as pd
+
+#: Method keys in the paper's row order (Tables 1 and 2).
+METHOD_ORDER: tuple[str, ...] = ("nomad", "navidiffusor", "odg_noca", "odg_full")
+#: Paper row names (LaTeX) of the known methods.
+METHOD_LATEX: dict[str, str] = {
+    "nomad": "NoMaD (exploration)",
+    "navidiffusor": "NaviDiffusor (goal guid.)",
+    "odg_noca": r"ODG-NoMaD w/o coll.\ avoid.",
+    "odg_full": "ODG-NoMaD (full)",
+}
+#: Plain-text row names (Markdown, plots).
+METHOD_TEXT: dict[str, str] = {k: v.replace(r"\ ", " ") for k, v in METHOD_LATEX.items()}
+#: Env keys in paper order (Table 1, Table 2).
+ENV_ORDER: tuple[str, ...] = ("noobs", "randobs")
+
+COLUMNS: tuple[str, ...] = (
+    "method", "env", "path", "seed", "success", "closeness_m", "collided", "collisions", "spl",
+    "path_length_m", "shortest_path_m", "steps", "sim_time_s", "wall_time_s",
+)
+_DTYPES = {
+    "method": str, "env": str, "path": "Int64", "seed": "Int64", "success": bool,
+    "closeness_m": float, "collided": bool, "collisions": "Int64", "spl": float,
+    "path_length_m": float, "shortest_path_m": float, "steps": "Int64", "sim_time_s": float,
+    "wall_time_s": float,
+}
+
+
+def ordered_methods(methods) -> list[str]:
+    """Known methods in paper order (only those present), then unknown ones alphabetically."""
+    present = set(methods)
+    return [m for m in METHOD_ORDER if m in present] + sorted(present - set(METHOD_ORDER))
+
+
+def ordered_envs(envs) -> list[str]:
+    """``noobs``, ``randobs`` first (if present), then other envs alphabetically."""
+    present = set(envs)
+    return [e for e in ENV_ORDER if e in present] + sorted(present - set(ENV_ORDER))
+
+
+def collect_records(sweep_dir: str | Path) -> list[dict]:
+    """All complete ``episode.json`` records below ``sweep_dir`` (recursive), sorted by path.
+
+    Records that fail to parse, are not JSON objects, or lack ``"complete": true`` are skipped with
+    one warning giving their count. Each returned dict gets ``_dir`` (its episode directory, str).
+    """
+    sweep_dir = Path(sweep_dir)
+    records, skipped = [], 0
+    for p in sorted(sweep_dir.rglob("episode.json")):
+        try:
+            rec = json.loads(p.read_text())
+        except (OSError, ValueError):
+            skipped += 1
+            continue
+        if not isinstance(rec, dict) or rec.get("complete") is not True:
+            skipped += 1
+            continue
+        rec["_dir"] = str(p.parent)
+        records.append(rec)
+    if skipped:
+        warnings.warn(f"{skipped} episode.json file(s) below {sweep_dir} skipped "
+                      "(unreadable or not complete)", stacklevel=2)
+    return records
+
+
+def sort_frame(df: pd.DataFrame) -> pd.DataFrame:
+    """Sort by env (paper order), method (paper order), path, seed."""
+    if df.empty:
+        return df.reset_index(drop=True)
+    env_rank = {e: i for i, e in enumerate(ordered_envs(df["env"]))}
+    meth_rank = {m: i for i, m in enumerate(ordered_methods(df["method"]))}
+    key = pd.DataFrame({
+        "e": df["env"].map(env_rank), "m": df["method"].map(meth_rank),
+        "p": df["path"], "s": df["seed"],
+    })
+    return df.loc[key.sort_values(["e", "m", "p", "s"], kind="stable").index].reset_index(drop=True)
+
+
+def records_to_frame(records: list[dict]) -> pd.DataFrame:
+    """One row per episode with the scalar columns :data:`COLUMNS` (missing values NaN/NA),
+    sorted as :func:`sort_frame`."""
+    rows = [{c: r.get(c) for c in COLUMNS} for r in records]
+    df = pd.DataFrame(rows, columns=list(COLUMNS))
+    for c, t in _DTYPES.items():
+        if t is bool:
+            df[c] = df[c].fillna(False).astype(bool)
+        elif t is float:
+            df[c] = pd.to_numeric(df[c], errors="coerce").astype(float)
+        elif t is str:
+            df[c] = df[c].astype(str)
+        else:
+            df[c] = pd.to_numeric(df[c], errors="coerce").astype(t)
+    return sort_frame(df)
+
+
+def write_results_csv(sweep_dir: str | Path, records: list[dict] | None = None) -> Path:
+    """(Re)write ``<sweep_dir>/results.csv`` from the sweep's records, atomically; returns its path.
+
+    ``records`` defaults to :func:`collect_records` of ``sweep_dir``.
+    """
+    sweep_dir = Path(sweep_dir)
+    if records is None:
+        records = collect_records(sweep_dir)
+    df = records_to_frame(records)
+    out = sweep_dir / "results.csv"
+    fd, tmp = tempfile.mkstemp(prefix=".results.", suffix=".csv.tmp", dir=sweep_dir)
+    try:
+        with os.fdopen(fd, "w", newline="") as f:
+            df.to_csv(f, index=False)
+        os.replace(tmp, out)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+    return out
+
+
+def read_results_csv(path: str | Path) -> pd.DataFrame:
+    """Read a ``results.csv`` written by :func:`write_results_csv` (sorted as :func:`sort_frame`)."""
+    df = pd.read_csv(path)
+    for c in ("success", "collided"):
+        if c in df and df[c].dtype != bool:
+            df[c] = df[c].astype(str).str.lower().isin(("true", "1", "1.0"))
+    for c in ("method", "env"):
+        if c in df:
+            df[c] = df[c].astype(str)
+    return sort_frame(df)

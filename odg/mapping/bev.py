@@ -1,0 +1,104 @@
+"""Onboard depth frame -> three-state BEV traversability grid in the body frame (paper §3.3.2).
+
+Points from the onboard depth camera (same back-projection as §3.1, planar frame = robot body
+frame, x forward, y left, robot centre at (0, 0)) are labelled by height h: floor if
+``|h| < tau_f``, obstacle if ``z_min < h < z_max``. Obstacle cells are inflated by
+``robot_radius + margin`` with a circular dilation (OpenCV elliptical element of radius
+``ceil((robot_radius + margin) / resolution)`` cells), so that a FREE cell is traversable by the
+robot centre. States: OBSTACLE (inflated), FREE (observed floor outside the inflation), UNKNOWN
+(everything else, including occlusion shadows and the blind zone in front of the bumper).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from odg.mapping.backproject import D_MAX, D_MIN, backproject_xyh, cell_indices
+from odg.mapping.camera import FloorCalibration, PinholeIntrinsics
+
+FREE = 0
+OBSTACLE = 1
+UNKNOWN = -1
+
+
+@dataclass
+class BEVGrid:
+    """BEV grid: ``states[row, col]`` int8 (FREE 0 / OBSTACLE 1 / UNKNOWN -1), rows index body y
+    (left), cols index body x (forward); ``origin_xy`` is the body-frame corner of cell (0, 0)."""
+
+    states: np.ndarray
+    resolution: float
+    origin_xy: tuple[float, float]
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.states.shape  # type: ignore[return-value]
+
+    @property
+    def extent(self) -> tuple[float, float, float, float]:
+        """(xmin, xmax, ymin, ymax) for ``imshow(states, origin='lower', extent=...)``."""
+        ox, oy = self.origin_xy
+        rows, cols = self.shape
+        return (ox, ox + cols * self.resolution, oy, oy + rows * self.resolution)
+
+    def lookup(self, xy: np.ndarray) -> np.ndarray:
+        """States at body-frame points ``xy`` (..., 2); points off the grid read UNKNOWN."""
+        xy = np.asarray(xy, dtype=np.float64)
+        c = np.floor((xy[..., 0] - self.origin_xy[0]) / self.resolution).astype(np.int64)
+        r = np.floor((xy[..., 1] - self.origin_xy[1]) / self.resolution).astype(np.int64)
+        rows, cols = self.shape
+        inside = (r >= 0) & (r < rows) & (c >= 0) & (c < cols)
+        out = np.full(c.shape, UNKNOWN, dtype=np.int8)
+        out[inside] = self.states[r[inside], c[inside]]
+        return out
+
+
+def inflation_kernel(radius_m: float, resolution: float) -> np.ndarray:
+    """Circular (OpenCV elliptical) structuring element covering ``radius_m``."""
+    k = max(0, int(math.ceil(radius_m / resolution - 1e-9)))
+    return cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * k + 1, 2 * k + 1))
+
+
+def traversability_bev(
+    depth: np.ndarray,
+    intr: PinholeIntrinsics,
+    calib: FloorCalibration,
+    tau_f: float = 0.08,
+    z_min: float = 0.1,
+    z_max: float = 2.0,
+    resolution: float = 0.05,
+    extent: tuple[float, float, float] = (3.0, 3.0, 0.5),
+    robot_radius: float = 0.17,
+    margin: float = 0.05,
+    d_min: float = D_MIN,
+    d_max: float = D_MAX,
+) -> BEVGrid:
+    """BEV traversability grid (§3.3.2) of one onboard depth frame.
+
+    ``extent = (forward, half_width, back)`` in metres: the grid spans body x in
+    ``[-back, forward]`` and y in ``[-half_width, half_width]``. ``calib`` is the onboard camera's
+    calibration in the body frame (``origin_xy`` = camera centre in body coordinates). Invalid
+    pixels are ignored; a frame without any valid pixel yields an all-UNKNOWN grid. The depth
+    gate ``(d_min, d_max)`` is §3.1's (0.3, 8) m.
+    """
+    forward, half_width, back = (float(e) for e in extent)
+    cols = int(round((forward + back) / resolution))
+    rows = int(round(2 * half_width / resolution))
+    origin = (-back, -half_width)
+
+    x, y, h = backproject_xyh(depth, intr, calib, d_min=d_min, d_max=d_max, dtype=np.float32)
+    flat, inside = cell_indices(x, y, origin, resolution, (rows, cols))
+    floor = np.zeros(rows * cols, dtype=bool)
+    obst = np.zeros(rows * cols, dtype=np.uint8)
+    floor[flat[inside & (np.abs(h) < tau_f)]] = True
+    obst[flat[inside & (h > z_min) & (h < z_max)]] = 1
+
+    inflated = cv2.dilate(obst.reshape(rows, cols), inflation_kernel(robot_radius + margin, resolution))
+    states = np.full((rows, cols), UNKNOWN, dtype=np.int8)
+    states[floor.reshape(rows, cols)] = FREE
+    states[inflated.astype(bool)] = OBSTACLE
+    return BEVGrid(states=states, resolution=float(resolution), origin_xy=origin)

@@ -1,0 +1,98 @@
+"""NoMaD training samples from recorded trajectories (as NoMaD's ``ViNT_Dataset``).
+
+A sample at step t of a trajectory holds: the context frames t-C..t (C = 3), the next T = 8
+positions in the robot frame at t (in NoMaD units of ``max_v / rate`` metres, turned into
+normalised per-step deltas as NoMaD's data config), a goal frame 0..``max_dist`` steps ahead with
+that distance as the label, and with probability ``negative_prob`` a negative: a goal frame from
+another trajectory whose action loss is masked out (distance label = ``max_dist``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from odg.policy.actions import get_delta, normalize_deltas
+from odg.policy.preprocess import IMAGENET_MEAN, IMAGENET_STD
+
+
+@dataclass(frozen=True)
+class SampleSpec:
+    context_size: int = 3
+    horizon: int = 8
+    max_dist: int = 20
+    negative_prob: float = 0.1
+    metres_per_unit: float = 0.31 / 4.0  # max_v / rate, as NoMaD's deployment
+
+
+class TrajectoryDataset:
+    """Index of valid steps over arrays ``frames`` (N,96,96,3) uint8, ``poses`` (N,3), ``traj_ids``."""
+
+    def __init__(self, frames: np.ndarray, poses: np.ndarray, traj_ids: np.ndarray, spec: SampleSpec = SampleSpec(),
+                 trajectories: np.ndarray | None = None):
+        self.frames, self.poses, self.traj_ids, self.spec = frames, poses.astype(np.float64), traj_ids, spec
+        change = np.flatnonzero(np.diff(traj_ids)) + 1
+        starts = np.concatenate([[0], change])
+        ends = np.concatenate([change, [len(traj_ids)]])
+        keep = np.ones(len(starts), bool) if trajectories is None else np.isin(traj_ids[starts], trajectories)
+        self.starts, self.ends = starts[keep], ends[keep]
+        idx, owner = [], []
+        for k, (s, e) in enumerate(zip(self.starts, self.ends)):
+            t = np.arange(s + spec.context_size, e - spec.horizon)
+            idx.append(t)
+            owner.append(np.full(len(t), k))
+        self.index = np.concatenate(idx) if idx else np.zeros(0, int)
+        self.owner = np.concatenate(owner) if owner else np.zeros(0, int)
+
+    def __len__(self) -> int:
+        return len(self.index)
+
+    def actions(self, t: np.ndarray) -> np.ndarray:
+        """Normalised deltas (B, T, 2) of the next T positions in the robot frame at t."""
+        T, mpu = self.spec.horizon, self.spec.metres_per_unit
+        fut = self.poses[t[:, None] + np.arange(1, T + 1)[None]]  # (B, T, 3)
+        x0, y0, th = self.poses[t, 0:1], self.poses[t, 1:2], self.poses[t, 2:3]
+        dx, dy = fut[..., 0] - x0, fut[..., 1] - y0
+        c, s = np.cos(th), np.sin(th)
+        pos = np.stack([c * dx + s * dy, -s * dx + c * dy], -1) / mpu
+        return normalize_deltas(get_delta(pos)).astype(np.float32)
+
+    def batch(self, rows: np.ndarray, rng: np.random.Generator, goal_mask_prob: float = 0.5) -> dict[str, torch.Tensor]:
+        """A training batch for dataset rows ``rows`` (uint8 images; see :func:`normalize_images`)."""
+        sp = self.spec
+        t = self.index[rows]
+        k = self.owner[rows]
+        ctx = t[:, None] + np.arange(-sp.context_size, 1)[None]
+        obs = self.frames[ctx]  # (B, C+1, 96, 96, 3)
+        end = self.ends[k] - 1
+        dist = np.minimum(rng.integers(0, sp.max_dist + 1, len(t)), end - t)
+        goal_idx = t + dist
+        negative = rng.random(len(t)) < sp.negative_prob
+        if negative.any() and len(self.starts) > 1:
+            other = (k[negative] + rng.integers(1, len(self.starts), negative.sum())) % len(self.starts)
+            goal_idx[negative] = rng.integers(self.starts[other], self.ends[other])
+            dist[negative] = sp.max_dist
+        else:
+            negative[:] = False
+        goal_mask = (rng.random(len(t)) < goal_mask_prob).astype(np.int64)
+        return {
+            "obs": torch.from_numpy(np.ascontiguousarray(obs)),
+            "goal": torch.from_numpy(np.ascontiguousarray(self.frames[goal_idx])),
+            "actions": torch.from_numpy(self.actions(t)),
+            "distance": torch.from_numpy(dist.astype(np.float32)),
+            "action_mask": torch.from_numpy((~negative).astype(np.float32)),
+            "goal_mask": torch.from_numpy(goal_mask),
+        }
+
+
+def normalize_images(x: torch.Tensor) -> torch.Tensor:
+    """uint8 (B, N, H, W, 3) -> float (B, 3N, H, W), ImageNet-normalised, frames oldest first."""
+    if x.ndim == 4:
+        x = x[:, None]
+    b, n, h, w, _ = x.shape
+    x = x.permute(0, 1, 4, 2, 3).float().div_(255.0)
+    mean = torch.tensor(IMAGENET_MEAN).view(1, 1, 3, 1, 1)
+    std = torch.tensor(IMAGENET_STD).view(1, 1, 3, 1, 1)
+    return ((x - mean) / std).reshape(b, n * 3, h, w)

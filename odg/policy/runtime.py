@@ -1,0 +1,75 @@
+"""Deployment-time NoMaD: context of frames -> guided trajectory samples in metres.
+
+Same computation as NoMaD's ``explore.py`` (context of C+1 frames at the policy rate, goal
+masked, 10 DDPM steps on ``num_samples`` samples), with two exact shortcuts:
+
+* each frame is encoded by the observation encoder once, when it arrives, and its token is kept
+  for the next C cycles (the per-frame encoder has no cross-frame state);
+* in exploration mode the goal encoder is skipped: the goal token is hidden from attention by
+  the key-padding mask and dropped by the pooling mask, so its value cannot change the output
+  (a zero token stands in; ``tests/test_policy_runtime.py`` proves the equality).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from odg.policy.actions import metres_per_unit as _mpu
+from odg.policy.preprocess import frame_to_tensor
+from odg.policy.sampler import DiffusionSampler, SampleResult
+
+
+@dataclass
+class PolicyOutput:
+    positions_m: np.ndarray  # (S, T, 2) waypoints in metres, body frame
+    result: SampleResult
+
+
+class PolicyRunner:
+    """Holds a NoMaD model, its sampler and the frame-token cache of one episode."""
+
+    def __init__(self, model: torch.nn.Module, num_samples: int = 8, num_diffusion_iters: int = 10,
+                 max_v: float = 0.31, rate_hz: float = 4.0, threads: int | None = None):
+        if threads:
+            torch.set_num_threads(int(threads))
+        self.model = model.eval()
+        self.sampler = DiffusionSampler(num_diffusion_iters=num_diffusion_iters, num_samples=num_samples)
+        self.num_samples = num_samples
+        self.metres_per_unit = _mpu(max_v, rate_hz)
+        self.context_size = model.vision_encoder.context_size
+        self._tokens: deque[torch.Tensor] = deque(maxlen=self.context_size + 1)
+
+    def reset(self) -> None:
+        self._tokens.clear()
+
+    @torch.no_grad()
+    def observe(self, rgb: np.ndarray) -> None:
+        """Encode a new frame once and push its token; the first frame fills the context
+        (NoMaD's deployment waits for a full queue; a still robot sees the same frame)."""
+        x = frame_to_tensor(rgb).unsqueeze(0)
+        tok = self.model.vision_encoder.encode_obs_frames(x)[0]
+        if not self._tokens:
+            for _ in range(self.context_size):
+                self._tokens.append(tok)
+        self._tokens.append(tok)
+
+    @torch.no_grad()
+    def context(self) -> torch.Tensor:
+        """Goal-masked context vector c_t (1, D) from the cached tokens."""
+        ve = self.model.vision_encoder
+        obs = torch.stack(list(self._tokens), 0).unsqueeze(0)  # (1, C+1, D)
+        goal = torch.zeros((1, 1, obs.shape[-1]), dtype=obs.dtype)
+        return ve.fuse(obs, goal, torch.ones(1, dtype=torch.long))
+
+    def act(self, generator: torch.Generator, guidance=None, guide_steps: int = 0,
+            return_unguided: bool = False) -> PolicyOutput:
+        cond = self.context()
+        res = self.sampler.sample(self.model, cond, num_samples=self.num_samples, generator=generator,
+                                  guidance=guidance, guide_steps=guide_steps if guidance is not None else 0,
+                                  return_unguided=return_unguided)
+        pos = (res.positions * self.metres_per_unit).numpy().astype(np.float64)
+        return PolicyOutput(positions_m=pos, result=res)

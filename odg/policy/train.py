@@ -1,0 +1,227 @@
+"""Training of the sim NoMaD checkpoint, as NoMaD's ``train_nomad`` (visualnav-transformer).
+
+Loss = alpha * distance MSE (goal-conditioned rows only) + (1 - alpha) * epsilon MSE of the
+diffusion head (rows whose goal is not a negative), alpha = 1e-4; goal masked with probability
+0.5; AdamW with a cosine schedule and linear warm-up; an EMA of the weights (diffusers'
+``EMAModel``, power 0.75, as NoMaD) is what gets exported. Training is resumable: the full state
+(model, EMA, optimiser, schedule, step, RNG) is saved every ``save_every`` steps and at the
+wall-clock budget, and a rerun continues from it.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from diffusers import DDPMScheduler
+from diffusers.optimization import get_scheduler
+from diffusers.training_utils import EMAModel
+from tqdm import tqdm
+
+from odg.policy.checkpoint import save_nomad
+from odg.policy.dataset import SampleSpec, TrajectoryDataset, normalize_images
+from odg.policy.nomad import build_nomad
+
+
+@dataclass
+class TrainConfig:
+    dataset: str = "data/sim_dataset.npz"
+    out_dir: str = "checkpoints/train"
+    export: str = "odg/assets/nomad_sim.pth"
+    arch: dict = field(default_factory=lambda: {"width_coefficient": 0.35, "depth_coefficient": 0.35})
+    steps: int = 2000
+    batch_size: int = 32
+    lr: float = 1e-4
+    weight_decay: float = 1e-2
+    warmup_steps: int = 100
+    alpha: float = 1e-4
+    goal_mask_prob: float = 0.5
+    ema_power: float = 0.75
+    num_diffusion_iters: int = 10
+    val_fraction: float = 0.05
+    val_every: int = 200
+    save_every: int = 200
+    max_minutes: float = 0.0  # 0 = no wall-clock budget
+    seed: int = 0
+    threads: int = 2
+    max_v: float = 0.31
+    rate_hz: float = 4.0
+
+
+def _split(traj_ids: np.ndarray, val_fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    ids = np.unique(traj_ids)
+    rng = np.random.default_rng(seed)
+    rng.shuffle(ids)
+    n_val = max(1, int(round(len(ids) * val_fraction))) if len(ids) > 1 else 0
+    return np.sort(ids[n_val:]), np.sort(ids[:n_val])
+
+
+def _losses(model, noise_sched, batch, cfg: TrainConfig, gen: torch.Generator):
+    obs = normalize_images(batch["obs"])
+    goal = normalize_images(batch["goal"])
+    goal_mask = batch["goal_mask"]
+    cond = model("vision_encoder", obs_img=obs, goal_img=goal, input_goal_mask=goal_mask)
+    dist_pred = model("dist_pred_net", obsgoal_cond=cond).squeeze(-1)
+    keep = (1 - goal_mask).float()
+    dist_loss = ((dist_pred - batch["distance"]) ** 2 * keep).mean() / (1e-2 + keep.mean())
+    actions = batch["actions"]
+    noise = torch.randn(actions.shape, generator=gen)
+    t = torch.randint(0, noise_sched.config.num_train_timesteps, (actions.shape[0],), generator=gen)
+    noisy = noise_sched.add_noise(actions, noise, t)
+    eps = model("noise_pred_net", sample=noisy, timestep=t, global_cond=cond)
+    am = batch["action_mask"]
+    per = F.mse_loss(eps, noise, reduction="none").mean(dim=(1, 2))
+    diff_loss = (per * am).mean() / (1e-2 + am.mean())
+    loss = cfg.alpha * dist_loss + (1 - cfg.alpha) * diff_loss
+    return loss, dist_loss, diff_loss
+
+
+def train(cfg: TrainConfig, log=print) -> dict:
+    """Train (or resume) and export; returns a summary dict."""
+    torch.set_num_threads(cfg.threads)
+    out = Path(cfg.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    data = np.load(cfg.dataset)
+    frames, poses, tids = data["frames"], data["poses"], data["traj_ids"]
+    spec = SampleSpec(metres_per_unit=cfg.max_v / cfg.rate_hz)
+    tr_ids, va_ids = _split(tids, cfg.val_fraction, cfg.seed)
+    train_ds = TrajectoryDataset(frames, poses, tids, spec, trajectories=tr_ids)
+    val_ds = TrajectoryDataset(frames, poses, tids, spec, trajectories=va_ids) if len(va_ids) else None
+    log(f"[train] {len(train_ds)} train / {len(val_ds) if val_ds else 0} val samples from {len(frames)} frames")
+
+    torch.manual_seed(cfg.seed)
+    model = build_nomad(**cfg.arch)
+    model.train()
+    opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+    sched = get_scheduler("cosine", opt, num_warmup_steps=cfg.warmup_steps, num_training_steps=cfg.steps)
+    ema = EMAModel(model.parameters(), power=cfg.ema_power)
+    noise_sched = DDPMScheduler(num_train_timesteps=cfg.num_diffusion_iters, beta_schedule="squaredcos_cap_v2",
+                                clip_sample=True, prediction_type="epsilon")
+    rng = np.random.default_rng(cfg.seed)
+    gen = torch.Generator().manual_seed(cfg.seed)
+    step = 0
+    state_path = out / "train_state.pt"
+    if state_path.exists():
+        st = torch.load(state_path, map_location="cpu", weights_only=False)
+        model.load_state_dict(st["model"])
+        opt.load_state_dict(st["opt"])
+        sched.load_state_dict(st["sched"])
+        ema.load_state_dict(st["ema"])
+        rng.bit_generator.state = st["np_rng"]
+        gen.set_state(st["torch_rng"])
+        step = int(st["step"])
+        log(f"[train] resumed from {state_path} at step {step}")
+
+    curve_path = out / "curve.csv"
+    new_curve = not curve_path.exists() or step == 0
+    curve = open(curve_path, "w" if new_curve else "a", newline="")
+    writer = csv.writer(curve)
+    if new_curve:
+        writer.writerow(["step", "loss", "dist_loss", "diffusion_loss", "val_diffusion_loss", "lr", "elapsed_s"])
+
+    def save_state():
+        tmp = state_path.with_suffix(".tmp")
+        torch.save({"model": model.state_dict(), "opt": opt.state_dict(), "sched": sched.state_dict(),
+                    "ema": ema.state_dict(), "np_rng": rng.bit_generator.state, "torch_rng": gen.get_state(),
+                    "step": step, "config": asdict(cfg)}, tmp)
+        tmp.replace(state_path)
+
+    def val_loss() -> float:
+        if val_ds is None:
+            return float("nan")
+        vr = np.random.default_rng(12345)
+        vg = torch.Generator().manual_seed(12345)
+        ema.store(model.parameters())
+        ema.copy_to(model.parameters())
+        model.eval()
+        tot = []
+        with torch.no_grad():
+            for _ in range(4):
+                b = val_ds.batch(vr.integers(0, len(val_ds), cfg.batch_size), vr, cfg.goal_mask_prob)
+                tot.append(float(_losses(model, noise_sched, b, cfg, vg)[2]))
+        model.train()
+        ema.restore(model.parameters())
+        return float(np.mean(tot))
+
+    t0 = time.time()
+    bar = tqdm(total=cfg.steps, initial=step, desc="train", dynamic_ncols=True, mininterval=5)
+    stopped_early = False
+    while step < cfg.steps:
+        b = train_ds.batch(rng.integers(0, len(train_ds), cfg.batch_size), rng, cfg.goal_mask_prob)
+        loss, dl, fl = _losses(model, noise_sched, b, cfg, gen)
+        opt.zero_grad(set_to_none=True)
+        loss.backward()
+        opt.step()
+        sched.step()
+        ema.step(model.parameters())
+        step += 1
+        bar.update(1)
+        bar.set_postfix(loss=f"{float(loss):.4f}", diff=f"{float(fl):.4f}", dist=f"{float(dl):.2f}")
+        vl = val_loss() if (step % cfg.val_every == 0 or step == cfg.steps) else float("nan")
+        writer.writerow([step, float(loss), float(dl), float(fl), vl, sched.get_last_lr()[0], time.time() - t0])
+        if step % cfg.save_every == 0 or step == cfg.steps:
+            curve.flush()
+            save_state()
+            export(model, ema, cfg, step)
+        if cfg.max_minutes and time.time() - t0 > cfg.max_minutes * 60 and step < cfg.steps:
+            save_state()
+            export(model, ema, cfg, step)
+            stopped_early = True
+            log(f"\n[train] wall-clock budget of {cfg.max_minutes} min reached at step {step}; rerun to resume")
+            break
+    bar.close()
+    curve.close()
+    return {"step": step, "finished": not stopped_early, "elapsed_s": time.time() - t0}
+
+
+def export(model, ema: EMAModel, cfg: TrainConfig, step: int) -> Path:
+    """Write the EMA weights as an official-format plain state dict (fp16) + sidecar."""
+    ema.store(model.parameters())
+    ema.copy_to(model.parameters())
+    meta = {
+        "trained_steps": step,
+        "action_stats": {"min": [-2.5, -4.0], "max": [5.0, 4.0]},
+        "metres_per_unit": cfg.max_v / cfg.rate_hz,
+        "rate_hz": cfg.rate_hz,
+        "max_v": cfg.max_v,
+        "train_config": asdict(cfg),
+    }
+    try:
+        d = np.load(cfg.dataset)
+        meta["data_room_seeds"] = [int(d["room_seeds"][0]), int(d["room_seeds"][-1])]
+        meta["data_frames"] = int(len(d["traj_ids"]))
+    except Exception:  # pragma: no cover - metadata only
+        pass
+    path = save_nomad(model, cfg.export, metadata=meta, half=True)
+    ema.restore(model.parameters())
+    return path
+
+
+def plot_curve(curve_csv: str | Path, out_png: str | Path) -> None:
+    """Training-curve figure: diffusion loss (train, smoothed, and EMA-model validation)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import pandas as pd
+
+    df = pd.read_csv(curve_csv)
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.5))
+    ax[0].plot(df.step, df.diffusion_loss, alpha=0.25, color="C0", lw=0.8)
+    ax[0].plot(df.step, df.diffusion_loss.rolling(50, min_periods=1).mean(), color="C0", label="train (50-step mean)")
+    v = df.dropna(subset=["val_diffusion_loss"])
+    ax[0].plot(v.step, v.val_diffusion_loss, "o-", color="C3", label="validation (EMA weights)")
+    ax[0].set(xlabel="step", ylabel="ε-MSE", title="diffusion loss", yscale="log")
+    ax[0].legend()
+    ax[1].plot(df.step, df.dist_loss.rolling(50, min_periods=1).mean(), color="C2")
+    ax[1].set(xlabel="step", ylabel="MSE (steps²)", title="temporal distance loss", yscale="log")
+    fig.tight_layout()
+    fig.savefig(out_png, dpi=120)
+    plt.close(fig)

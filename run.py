@@ -1,0 +1,86 @@
+"""odg entry point: one episode, or a Hydra multirun of them.
+
+    python run.py method=odg_full env=randobs                  # one episode (path=1 seed=0)
+    python run.py -m method=nomad,navidiffusor,odg_noca,odg_full env=noobs,randobs path=1,2,3 seed=0,1,2
+    python run.py -m +sweep=paper hydra/launcher=joblib        # the paper protocol, 2 local workers
+
+Each episode writes ``episode.json``, ``map.npz`` and ``trajectory.png`` into its run dir; a
+rerun skips every episode whose complete record (same config hash) exists.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent
+sys.path.insert(0, str(ROOT))
+
+import hydra  # noqa: E402
+from hydra.core.hydra_config import HydraConfig  # noqa: E402
+from omegaconf import DictConfig, OmegaConf  # noqa: E402
+
+import odg.config  # noqa: E402,F401  (registers resolvers)
+from odg.cli import user_errors  # noqa: E402
+from odg.errors import OdgError  # noqa: E402
+
+
+def _line(rec: dict) -> str:
+    return (f"[episode] {rec['method']} {rec['env']} path={rec['path']} seed={rec['seed']}: "
+            f"success={int(rec['success'])} closeness={rec['closeness_m']:.3f} m collided={int(rec['collided'])} "
+            f"spl={rec['spl']:.3f} length={rec['path_length_m']:.2f}/{rec['shortest_path_m']:.2f} m "
+            f"steps={rec['steps']} sim={rec['sim_time_s']:.1f}s wall={rec['wall_time_s']:.1f}s")
+
+
+def run(cfg: DictConfig, out_dir: Path) -> dict:
+    from odg.config import build_parts, config_hash, load_policy
+    from odg.eval.episode import prepare_scene, run_episode
+    from odg.eval.records import load_complete_record, write_json_atomic
+    from odg.eval.report import build_record, save_outputs
+
+    h = config_hash(cfg)
+    if cfg.get("resume", True):
+        done = load_complete_record(out_dir, h)
+        if done is not None:
+            print(_line(done) + " (done before: skipped)", flush=True)
+            return done
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        probe = out_dir / ".write_test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as e:
+        raise OdgError(f"output dir {out_dir} is not writable ({e.strerror}); set hydra.run.dir=<a writable dir>") from None
+    t0 = time.perf_counter()
+    parts = build_parts(cfg)
+    policy = load_policy(cfg, parts.robot, parts.settings.rate_hz)
+    scene = prepare_scene(parts.layout, int(cfg.path), planner=parts.planner, segmenter=parts.segmenter,
+                          mapper=parts.mapper, robot=parts.robot, camera=parts.camera,
+                          physics_hz=parts.settings.physics_hz)
+    try:
+        result = run_episode(scene, policy, parts.guidance, parts.selector, parts.settings, seed=int(cfg.seed),
+                             bev=parts.bev)
+    finally:
+        scene.world.close()
+    rec = build_record(cfg, h, scene, result, wall_total_s=time.perf_counter() - t0)
+    save_outputs(out_dir, rec, scene, plot=bool(cfg.get("plot", True)))
+    if cfg.logger.get("wandb"):
+        from odg.eval.wandb_log import log_episode
+
+        log_episode(cfg, rec, out_dir)
+    write_json_atomic(out_dir / "episode.json", rec)  # last: its presence marks the episode done
+    print(_line(rec), flush=True)
+    return rec
+
+
+@hydra.main(version_base="1.3", config_path="conf", config_name="config")
+def main(cfg: DictConfig) -> float:
+    with user_errors():
+        rec = run(cfg, Path(HydraConfig.get().runtime.output_dir))
+        return float(rec["closeness_m"]) if not math.isnan(rec["closeness_m"]) else float("inf")
+
+
+if __name__ == "__main__":
+    main()

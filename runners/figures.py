@@ -1,0 +1,113 @@
+"""Paper figures from a sweep directory.
+
+    python runners/figures.py multirun/paper [--out DIR]
+
+Writes ``fig6_<env>_path<k>.png`` (trajectories of all methods and seeds on the overhead grid)
+for every env/path in the sweep; the map comes from an episode's ``map.npz`` of that env.
+Figures are produced by the functions in :data:`FIGURES` (each ``fn(ctx) -> list[Path]``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from odg.cli import user_errors  # noqa: E402
+from odg.errors import OdgError  # noqa: E402
+
+
+@dataclass
+class SweepContext:
+    """What every figure function gets: the sweep dir, the output dir and the complete records
+    (``episode.json`` dicts, each with ``_dir`` = its episode directory)."""
+
+    sweep_dir: Path
+    out_dir: Path
+    records: list[dict]
+    _grids: dict = field(default_factory=dict)
+
+    def grid_for(self, env: str, path: int | None = None):
+        """Occupancy grid of ``env`` from an episode's ``map.npz`` (same path preferred), or None."""
+        key = (env, path)
+        if key not in self._grids:
+            from odg.mapping.grid import OccupancyGrid
+
+            cands = [r for r in self.records if r.get("env") == env]
+            cands.sort(key=lambda r: (path is not None and r.get("path") != path))
+            grid = None
+            for r in cands:
+                npz = Path(r["_dir"]) / "map.npz"
+                if npz.is_file():
+                    try:
+                        grid = OccupancyGrid.load_npz(npz)
+                        break
+                    except (OSError, ValueError, KeyError):
+                        continue
+            if grid is None:
+                print(f"warning: no readable map.npz for env {env}; drawing without the grid",
+                      file=sys.stderr)
+            self._grids[key] = grid
+        return self._grids[key]
+
+
+def fig6_trajectories(ctx: SweepContext) -> list[Path]:
+    """Paper Fig. 6: one PNG per env/path."""
+    from odg.eval.figures_trajectories import figure_for
+    from odg.eval.results import ordered_envs
+
+    written = []
+    recs = [r for r in ctx.records if r.get("env") is not None and r.get("path") is not None]
+    for env in ordered_envs({str(r["env"]) for r in recs}):
+        for path in sorted({int(r["path"]) for r in recs if r["env"] == env}):
+            fig = figure_for(env, path, ctx.records, ctx.grid_for(env, path))
+            out = ctx.out_dir / f"fig6_{env}_path{path}.png"
+            fig.savefig(out)
+            written.append(out)
+    return written
+
+
+# ---------------------------------------------------------------------------------------------
+# HOOK (lead): append further figure functions here, each ``fn(ctx: SweepContext) -> list[Path]``,
+# e.g. Fig. 5 (guidance samples) and Fig. 7 (selection case). main() runs them in this order.
+# ---------------------------------------------------------------------------------------------
+FIGURES = [
+    fig6_trajectories,
+    # fig5_guidance_samples,   # TODO(lead)
+    # fig7_selection_case,     # TODO(lead)
+]
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("sweep_dir", type=Path, help="multirun sweep directory holding episode dirs")
+    ap.add_argument("--out", type=Path, default=None, help="output dir (default: the sweep dir)")
+    args = ap.parse_args(argv)
+    with user_errors():
+        from odg.eval.results import collect_records
+
+        sweep = args.sweep_dir
+        if not sweep.is_dir():
+            raise OdgError(f"sweep directory {sweep} does not exist")
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            records = collect_records(sweep)
+        for w in caught:
+            print(f"warning: {w.message}", file=sys.stderr)
+        if not records:
+            raise OdgError(f"no complete episode.json records below {sweep}")
+        out = args.out or sweep
+        out.mkdir(parents=True, exist_ok=True)
+        ctx = SweepContext(sweep_dir=sweep, out_dir=out, records=records)
+        for fn in FIGURES:
+            for p in fn(ctx):
+                print(f"[figures] {p}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,59 @@
+"""Paper Tables 1 and 2 from a sweep directory.
+
+    python runners/tables.py multirun/paper [--out DIR]
+
+(Re)writes ``<sweep_dir>/results.csv`` from the complete ``episode.json`` records below the sweep
+dir, then writes ``table_<env>.md`` / ``table_<env>.tex`` per env (``noobs`` -> Table 1,
+``randobs`` -> Table 2) and ``summary.txt`` into the sweep dir (or ``--out``), and prints the
+Markdown tables and the summary.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import warnings
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from odg.cli import user_errors  # noqa: E402
+from odg.errors import OdgError  # noqa: E402
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("sweep_dir", type=Path, help="multirun sweep directory holding episode dirs")
+    ap.add_argument("--out", type=Path, default=None, help="output dir (default: the sweep dir)")
+    args = ap.parse_args(argv)
+    with user_errors():
+        from odg.eval.results import collect_records, records_to_frame, write_results_csv
+        from odg.eval.tables import all_tables, summary_text
+
+        sweep = args.sweep_dir
+        if not sweep.is_dir():
+            raise OdgError(f"sweep directory {sweep} does not exist")
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            records = collect_records(sweep)
+        for w in caught:
+            print(f"warning: {w.message}", file=sys.stderr)
+        if not records:
+            raise OdgError(f"no complete episode.json records below {sweep}")
+        csv = write_results_csv(sweep, records)
+        df = records_to_frame(records)
+        out = args.out or sweep
+        out.mkdir(parents=True, exist_ok=True)
+        for env, (md, tex) in all_tables(df).items():
+            (out / f"table_{env}.md").write_text(md)
+            (out / f"table_{env}.tex").write_text(tex)
+            print(md)
+        summary = summary_text(df)
+        (out / "summary.txt").write_text(summary)
+        print(summary, end="")
+        print(f"[tables] {len(df)} episodes -> {csv}; tables and summary.txt in {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
