@@ -28,11 +28,11 @@ hydra:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${method.name}_${env.name}_p${path}_s${seed}
   sweep:
     dir: multirun/${sweep_name}
-    subdir: ${hydra.job.override_dirname}
+    subdir: ${odg_dirname:${hydra.job.override_dirname}}
   job:
     chdir: false
     config:
       override_dirname:
         kv_sep: "="
         item_sep: ","
-        exclude_keys: [sweep_name, resume, plot, hydra.launcher.n_jobs, logger]
+        exclude_keys: [sweep_name, resume, plot, hydra.launcher.n_jobs, logger, hydra.searchpath, hydra/launcher]

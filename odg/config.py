@@ -22,9 +22,20 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 CONF_DIR = REPO_ROOT / "conf"
 
 
+def safe_dirname(name: str, limit: int = 180) -> str:
+    """A sweep job's override string as one directory name: path separators replaced, long
+    names shortened with a hash suffix (still collision-free)."""
+    out = str(name).replace("/", "_").replace("\\", "_") or "default"
+    if len(out) > limit:
+        out = out[: limit - 17] + "_" + hashlib.sha256(out.encode()).hexdigest()[:16]
+    return out
+
+
 def register_resolvers() -> None:
     if not OmegaConf.has_resolver("odg_asset"):
         OmegaConf.register_new_resolver("odg_asset", lambda name: str(ASSETS / name))
+    if not OmegaConf.has_resolver("odg_dirname"):
+        OmegaConf.register_new_resolver("odg_dirname", safe_dirname)
 
 
 register_resolvers()

@@ -35,11 +35,12 @@ class PinholeIntrinsics:
     def from_hfov(cls, width: int, height: int, hfov_deg: float) -> "PinholeIntrinsics":
         """Square pixels, principal point at the image centre, horizontal field of view.
 
-        Pixel ``(u, v)`` (integer column, row) has its centre at ``u + 0.5`` in continuous
-        image coordinates, so the centre of the image lies at index ``(width - 1) / 2``.
+        ``cx, cy`` are continuous image coordinates in which pixel ``(u, v)`` (integer column,
+        row) has its centre at ``(u + 0.5, v + 0.5)``, as OpenGL rasterises (and as
+        :func:`odg.mapping.backproject.pixel_rays` reads them).
         """
         f = (width / 2.0) / np.tan(np.radians(hfov_deg) / 2.0)
-        return cls(width, height, float(f), float(f), (width - 1) / 2.0, (height - 1) / 2.0)
+        return cls(width, height, float(f), float(f), width / 2.0, height / 2.0)
 
     @property
     def vfov_deg(self) -> float:

@@ -1,0 +1,236 @@
+"""Is the policy good enough? Unguided exploration and goal reaching in unseen rooms.
+
+    python runners/eval_policy.py --rooms 20 --seconds 60 [--checkpoint PATH] [--out DIR]
+
+On ``--rooms`` procedurally generated offices of the ``val`` split (never seen in training), from
+a random free start, for ``--seconds`` of simulated time each:
+
+* NoMaD exploration (goal masked, sample 0 executed, NoMaD's PD law) against a random-waypoint
+  baseline driven by the same controller (a new random heading in ±90° every 2 s): collisions
+  per minute (must be clearly lower), distance travelled per minute (must not stand still);
+* multimodality: mean pairwise distance between the 8 sampled endpoints (m), per cycle;
+* goal-conditioned mode: a goal image taken 2-3 m ahead along a planned path in sparse rooms;
+  success when the robot ends within 0.5 m of the goal's position.
+
+Prints a table and writes ``policy_eval.json`` and ``policy_eval.png`` to ``--out``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from odg.cli import user_errors  # noqa: E402
+from odg.control.pd import pd_control  # noqa: E402
+from odg.planning.global_planner import inflated_costmap, plan_path  # noqa: E402
+from odg.policy.checkpoint import load_nomad  # noqa: E402
+from odg.policy.preprocess import transform_frames  # noqa: E402
+from odg.policy.runtime import PolicyRunner  # noqa: E402
+from odg.policy.sampler import encode  # noqa: E402
+from odg.sim.groundtruth import scene_grid  # noqa: E402
+from odg.sim.procgen import generate_office  # noqa: E402
+from odg.sim.world import RobotSpec, World  # noqa: E402
+
+RATE = 4.0
+DT = 1.0 / RATE
+
+
+def _free_start(layout, rng, min_clear=0.45):
+    g = scene_grid(layout)
+    clear = inflated_costmap(g, robot_radius=0.17).clearance_m
+    rows, cols = np.nonzero(clear >= min_clear)
+    i = int(rng.integers(len(rows)))
+    return np.array([g.origin_xy[0] + (cols[i] + 0.5) * g.resolution, g.origin_xy[1] + (rows[i] + 0.5) * g.resolution,
+                     rng.uniform(-math.pi, math.pi)]), g, clear
+
+
+def _drive(world: World, v: float, w: float, state: dict) -> None:
+    res = world.step(v, w, DT)
+    touching = bool(res.touched)
+    state["collisions"] += int(touching and not state["contact"])
+    state["contact"] = touching
+    state["contact_steps"] += int(touching)
+
+
+def explore(runner: PolicyRunner, layout, start, steps: int, seed: int, robot: RobotSpec) -> dict:
+    gen = torch.Generator().manual_seed(seed)
+    st = {"collisions": 0, "contact": False, "contact_steps": 0}
+    spreads = []
+    with World(layout) as world:
+        world.spawn_robot(*start)
+        runner.reset()
+        traj = [world.true_pose()]
+        for _ in range(steps):
+            runner.observe(world.onboard_frame().rgb)
+            out = runner.act(gen)
+            ends = out.positions_m[:, -1]
+            d = np.linalg.norm(ends[:, None] - ends[None], axis=-1)
+            spreads.append(d[np.triu_indices(len(ends), 1)].mean())
+            v, w = pd_control(out.positions_m[0, 2], dt=DT, max_v=robot.max_v, max_w=robot.max_w)
+            _drive(world, v, w, st)
+            traj.append(world.true_pose())
+    traj = np.asarray(traj)
+    return {"collisions": st["collisions"], "contact_steps": st["contact_steps"],
+            "distance_m": float(np.linalg.norm(np.diff(traj[:, :2], axis=0), axis=1).sum()),
+            "spread_m": float(np.mean(spreads)), "trajectory": traj[:, :2].tolist()}
+
+
+def random_waypoints(layout, start, steps: int, seed: int, robot: RobotSpec, hold: int = 8) -> dict:
+    rng = np.random.default_rng(seed)
+    st = {"collisions": 0, "contact": False, "contact_steps": 0}
+    with World(layout) as world:
+        world.spawn_robot(*start)
+        traj = [world.true_pose()]
+        for k in range(steps):
+            if k % hold == 0:
+                phi = rng.uniform(-math.pi / 2, math.pi / 2)
+            wp = 3 * robot.max_v / RATE * np.array([math.cos(phi), math.sin(phi)])
+            v, w = pd_control(wp, dt=DT, max_v=robot.max_v, max_w=robot.max_w)
+            _drive(world, v, w, st)
+            phi -= w * DT  # the heading to the waypoint turns as the robot turns
+            traj.append(world.true_pose())
+    traj = np.asarray(traj)
+    return {"collisions": st["collisions"], "contact_steps": st["contact_steps"],
+            "distance_m": float(np.linalg.norm(np.diff(traj[:, :2], axis=0), axis=1).sum()),
+            "trajectory": traj[:, :2].tolist()}
+
+
+def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec) -> dict | None:
+    rng = np.random.default_rng(seed)
+    layout = generate_office(seed, split="val", density=0.05)
+    start, grid, clear = _free_start(layout, rng)
+    for _ in range(30):
+        yaw = rng.uniform(-math.pi, math.pi)
+        dist = rng.uniform(2.0, 3.0)
+        goal = start[:2] + dist * np.array([math.cos(yaw), math.sin(yaw)])
+        try:
+            path = plan_path(grid, start[:2], goal, robot_radius=0.17).points
+        except Exception:
+            continue
+        if len(path) > 3 and np.linalg.norm(path[-1] - path[-4]) > 0:
+            break
+    else:
+        return None
+    gyaw = math.atan2(*(path[-1] - path[-4])[::-1])
+    start[2] = math.atan2(*(path[min(6, len(path) - 1)] - path[0])[::-1])
+    gen = torch.Generator().manual_seed(seed)
+    with World(layout) as world:
+        world.spawn_robot(goal[0], goal[1], gyaw)
+        goal_img = transform_frames(world.onboard_frame().rgb)
+        world.set_pose(*start)
+        frames: list[np.ndarray] = []
+        best = math.inf
+        for k in range(steps):
+            frames.append(world.onboard_frame().rgb)
+            ctx = frames[-4:]
+            ctx = [ctx[0]] * (4 - len(ctx)) + ctx
+            with torch.no_grad():
+                cond = encode(runner.model, transform_frames(ctx), goal_img)
+            res = runner.sampler.sample(runner.model, cond, num_samples=runner.num_samples, generator=gen)
+            wp = (res.positions[0, 2] * runner.metres_per_unit).numpy()
+            v, w = pd_control(wp, dt=DT, max_v=robot.max_v, max_w=robot.max_w)
+            world.step(v, w, DT)
+            d = float(np.linalg.norm(world.true_pose()[:2] - goal))
+            best = min(best, d)
+            if d < 0.3:
+                break
+        final = float(np.linalg.norm(world.true_pose()[:2] - goal))
+    return {"start_dist_m": float(np.linalg.norm(start[:2] - goal)), "final_dist_m": final, "best_dist_m": best,
+            "success": final <= 0.5}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--checkpoint", default=str(ROOT / "odg/assets/nomad_sim.pth"))
+    ap.add_argument("--rooms", type=int, default=20)
+    ap.add_argument("--seconds", type=float, default=60.0)
+    ap.add_argument("--goal-trials", type=int, default=10)
+    ap.add_argument("--goal-seconds", type=float, default=40.0)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--out", default="outputs/policy_eval")
+    a = ap.parse_args(argv)
+    with user_errors():
+        torch.set_num_threads(a.threads)
+        robot = RobotSpec()
+        runner = PolicyRunner(load_nomad(a.checkpoint), max_v=robot.max_v, rate_hz=RATE)
+        steps = int(a.seconds * RATE)
+        rows = []
+        t0 = time.time()
+        for r in range(a.rooms):
+            seed = a.seed + r
+            layout = generate_office(seed, split="val")
+            start, _, _ = _free_start(layout, np.random.default_rng(seed))
+            e = explore(runner, layout, start, steps, seed, robot)
+            b = random_waypoints(layout, start, steps, seed, robot)
+            rows.append({"room": seed, "nomad": e, "random": b})
+            print(f"[eval_policy] room {r + 1}/{a.rooms}: nomad {e['collisions']} coll, {e['distance_m']:.1f} m, "
+                  f"spread {e['spread_m']:.2f} m | random {b['collisions']} coll, {b['distance_m']:.1f} m "
+                  f"({time.time() - t0:.0f}s)", flush=True)
+        goals = []
+        for g in range(a.goal_trials):
+            res = goal_reach(runner, 500 + a.seed + g, int(a.goal_seconds * RATE), robot)
+            if res is not None:
+                goals.append(res)
+                print(f"[eval_policy] goal trial {g + 1}/{a.goal_trials}: {res['start_dist_m']:.2f} m -> "
+                      f"{res['final_dist_m']:.2f} m (best {res['best_dist_m']:.2f}) success={res['success']}", flush=True)
+        minutes = a.seconds / 60.0
+        summ = {
+            "rooms": a.rooms, "seconds": a.seconds, "checkpoint": a.checkpoint,
+            "nomad_collisions_per_min": float(np.mean([r["nomad"]["collisions"] for r in rows]) / minutes),
+            "random_collisions_per_min": float(np.mean([r["random"]["collisions"] for r in rows]) / minutes),
+            "nomad_contact_fraction": float(np.mean([r["nomad"]["contact_steps"] for r in rows]) / steps),
+            "random_contact_fraction": float(np.mean([r["random"]["contact_steps"] for r in rows]) / steps),
+            "nomad_distance_per_min_m": float(np.mean([r["nomad"]["distance_m"] for r in rows]) / minutes),
+            "random_distance_per_min_m": float(np.mean([r["random"]["distance_m"] for r in rows]) / minutes),
+            "nomad_endpoint_spread_m": float(np.mean([r["nomad"]["spread_m"] for r in rows])),
+            "goal_success_rate": float(np.mean([g["success"] for g in goals])) if goals else float("nan"),
+            "goal_trials": len(goals),
+            "goal_mean_final_dist_m": float(np.mean([g["final_dist_m"] for g in goals])) if goals else float("nan"),
+            "goal_mean_start_dist_m": float(np.mean([g["start_dist_m"] for g in goals])) if goals else float("nan"),
+        }
+        out = Path(a.out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "policy_eval.json").write_text(json.dumps({"summary": summ, "rooms": rows, "goals": goals}, indent=1))
+        _plot(rows, out / "policy_eval.png")
+        print("\n".join(f"{k:28s} {v:.3f}" if isinstance(v, float) else f"{k:28s} {v}" for k, v in summ.items()))
+    return 0
+
+
+def _plot(rows, path: Path, n: int = 6) -> None:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from odg.mapping.grid import OCCUPIED
+
+    n = min(n, len(rows))
+    fig = Figure(figsize=(3.2 * n, 3.0))
+    FigureCanvasAgg(fig)
+    for i, r in enumerate(rows[:n]):
+        ax = fig.add_subplot(1, n, i + 1)
+        g = scene_grid(generate_office(r["room"], split="val"))
+        ax.imshow(g.grid == OCCUPIED, origin="lower", extent=g.extent, cmap="Greys")
+        for key, c in (("random", "tab:blue"), ("nomad", "tab:red")):
+            t = np.asarray(r[key]["trajectory"])
+            ax.plot(t[:, 0], t[:, 1], color=c, lw=1, label=f"{key} ({r[key]['collisions']} coll.)")
+        ax.plot(*np.asarray(r["nomad"]["trajectory"])[0], "ko", ms=4)
+        ax.set_title(f"val room {r['room']}", fontsize=9)
+        ax.legend(fontsize=6, loc="upper right")
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
