@@ -4,7 +4,9 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: setup run test sweep tables figures bench clean
+SWEEP ?= multirun/paper
+
+.PHONY: setup run test sweep tables figures report dataset train eval-policy bench clean
 
 $(STAMP): pyproject.toml constraints.txt
 	$(PY) -m venv $(VENV)
@@ -23,6 +25,23 @@ test: $(STAMP)  ## the whole test suite (what CI runs)
 
 sweep: $(STAMP)  ## the paper protocol: 4 methods x 2 envs x 3 paths x 3 seeds, 2 local workers
 	$(BIN)/python run.py -m +sweep=paper hydra/launcher=joblib $(ARGS)
+
+tables: $(STAMP)  ## the paper's Tables 1-2 (Markdown + LaTeX) from a finished sweep
+	$(BIN)/python runners/tables.py $(SWEEP)
+
+figures: $(STAMP)  ## Figs. 5-7 from a finished sweep
+	$(BIN)/python runners/figures.py $(SWEEP)
+
+report: tables figures
+
+dataset: $(STAMP)  ## training data for the sim checkpoint (procedural offices, ~4 min)
+	$(BIN)/python runners/make_dataset.py --rooms 64 --out data/sim_dataset.npz
+
+train: $(STAMP)  ## train (or resume) the sim checkpoint; rerun to continue
+	$(BIN)/python runners/train_policy.py $(ARGS)
+
+eval-policy: $(STAMP)  ## is the policy good enough? (20 unseen rooms)
+	$(BIN)/python runners/eval_policy.py $(ARGS)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_geometry.py

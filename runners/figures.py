@@ -72,13 +72,45 @@ def fig6_trajectories(ctx: SweepContext) -> list[Path]:
 
 
 # ---------------------------------------------------------------------------------------------
-# HOOK (lead): append further figure functions here, each ``fn(ctx: SweepContext) -> list[Path]``,
-# e.g. Fig. 5 (guidance samples) and Fig. 7 (selection case). main() runs them in this order.
+# Figure functions, each ``fn(ctx: SweepContext) -> list[Path]``; main() runs them in order.
 # ---------------------------------------------------------------------------------------------
+def _pick(ctx: SweepContext, method: str, env_pref: tuple[str, ...]) -> dict | None:
+    for env in env_pref:
+        recs = [r for r in ctx.records if r.get("method") == method and r.get("env") == env and r.get("log")]
+        if recs:
+            return sorted(recs, key=lambda r: (r["path"], r["seed"]))[0]
+    return None
+
+
+def fig5_guidance_samples(ctx: SweepContext) -> list[Path]:
+    """Paper Fig. 5: samples before and after direction guidance, at a recorded odg_noca pose."""
+    from odg.eval.figures_guidance import fig5_from_record
+
+    rec = _pick(ctx, "odg_noca", ("noobs", "randobs")) or _pick(ctx, "odg_full", ("noobs", "randobs"))
+    if rec is None:
+        return []
+    out = ctx.out_dir / "fig5_guidance_samples.png"
+    fig5_from_record(rec).savefig(out, dpi=130)
+    return [out]
+
+
+def fig7_selection_case(ctx: SweepContext) -> list[Path]:
+    """Paper Fig. 7: the odg_full step whose selected heading deviates most from the desired one."""
+    from odg.eval.figures_guidance import fig7_from_record
+
+    rec = _pick(ctx, "odg_full", ("randobs", "noobs"))
+    fig = fig7_from_record(rec) if rec is not None else None
+    if fig is None:
+        return []
+    out = ctx.out_dir / "fig7_selection.png"
+    fig.savefig(out, dpi=130)
+    return [out]
+
+
 FIGURES = [
     fig6_trajectories,
-    # fig5_guidance_samples,   # TODO(lead)
-    # fig7_selection_case,     # TODO(lead)
+    fig5_guidance_samples,
+    fig7_selection_case,
 ]
 
 

@@ -163,9 +163,9 @@ def train(cfg: TrainConfig, log=print) -> dict:
         ema.step(model.parameters())
         step += 1
         bar.update(1)
-        bar.set_postfix(loss=f"{float(loss):.4f}", diff=f"{float(fl):.4f}", dist=f"{float(dl):.2f}")
+        bar.set_postfix(loss=f"{loss.item():.4f}", diff=f"{fl.item():.4f}", dist=f"{dl.item():.2f}")
         vl = val_loss() if (step % cfg.val_every == 0 or step == cfg.steps) else float("nan")
-        writer.writerow([step, float(loss), float(dl), float(fl), vl, sched.get_last_lr()[0], time.time() - t0])
+        writer.writerow([step, loss.item(), dl.item(), fl.item(), vl, sched.get_last_lr()[0], time.time() - t0])
         if step % cfg.save_every == 0 or step == cfg.steps:
             curve.flush()
             save_state()
