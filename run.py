@@ -23,7 +23,7 @@ from hydra.core.hydra_config import HydraConfig  # noqa: E402
 from omegaconf import DictConfig, OmegaConf  # noqa: E402
 
 import odg.config  # noqa: E402,F401  (registers resolvers)
-from odg.cli import user_errors  # noqa: E402
+from odg.cli import guard_cli, user_errors  # noqa: E402
 from odg.errors import OdgError  # noqa: E402
 
 
@@ -83,4 +83,5 @@ def main(cfg: DictConfig) -> float:
 
 
 if __name__ == "__main__":
+    guard_cli(ROOT / "conf")
     main()

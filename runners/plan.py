@@ -166,27 +166,8 @@ def path_entry(k: int, spec, seg, length_m: float) -> dict:
     }
 
 
-def _import_pybullet_quietly() -> None:
-    """Import pybullet with its C-level "pybullet build time" banner on stderr swallowed, so that
-    an error stays the only stderr line."""
-    import os
-
-    if "pybullet" in sys.modules:
-        return
-    sys.stderr.flush()
-    saved = os.dup(2)
-    try:
-        with open(os.devnull, "w") as null:
-            os.dup2(null.fileno(), 2)
-            import pybullet  # noqa: F401
-    finally:
-        os.dup2(saved, 2)
-        os.close(saved)
-
-
 def plan_env(cfg: DictConfig, out_dir: Path) -> list[dict]:
     layout = _layout(cfg)
-    _import_pybullet_quietly()
     from odg.eval.episode import build_map
     from odg.planning.report import map_figure, segments_figure
     from odg.sim.world import World

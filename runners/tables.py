@@ -25,6 +25,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("sweep_dir", type=Path, help="multirun sweep directory holding episode dirs")
     ap.add_argument("--out", type=Path, default=None, help="output dir (default: the sweep dir)")
+    ap.add_argument("--wandb", action="store_true",
+                    help="also log results.csv as a wandb table (offline unless WANDB_MODE=online)")
     args = ap.parse_args(argv)
     with user_errors():
         from odg.eval.results import collect_records, records_to_frame, write_results_csv
@@ -52,7 +54,24 @@ def main(argv=None) -> int:
         (out / "summary.txt").write_text(summary)
         print(summary, end="")
         print(f"[tables] {len(df)} episodes -> {csv}; tables and summary.txt in {out}")
+        if args.wandb:
+            _log_wandb(df, sweep)
     return 0
+
+
+def _log_wandb(df, sweep: Path) -> None:
+    """One wandb run per sweep holding the per-episode results table."""
+    import os
+
+    try:
+        import wandb
+
+        run = wandb.init(project="odg", name=f"sweep-{sweep.name}", job_type="summary", dir=str(sweep),
+                         mode=os.environ.get("WANDB_MODE", "offline"), reinit="finish_previous")
+        run.log({"results": wandb.Table(dataframe=df)})
+        run.finish()
+    except Exception as e:  # noqa: BLE001 - tables are already written locally
+        print(f"warning: wandb unavailable ({type(e).__name__}); tables stay local", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -142,5 +142,5 @@ def test_figure_helpers():
     pts = np.concatenate([np.linspace(pts[0], pts[1], 17), np.linspace(pts[1], pts[2], 27)[1:]])
     seg = segment_path(pts)
     fig = segments_figure(grid, [seg])
-    texts = [t.get_text() for t in fig.axes[0].texts]
+    texts = [t.get_text() for t in fig.axes[0].texts if t.get_text()]  # arrows are empty annotations
     assert texts == ["θ_1=0°", "θ_2=90°"]

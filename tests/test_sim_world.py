@@ -18,7 +18,7 @@ from odg.sim.groundtruth import footprint_mask, scene_grid
 from odg.sim.layout import Obstacle, load_layout_file, parse_layout
 from odg.sim.odometry import Odometry
 from odg.mapping.camera import PinholeIntrinsics
-from odg.sim.world import World, overhead_pose
+from odg.sim.world import World, layout_overhead_pose
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -90,7 +90,7 @@ def test_forward_motion_and_odometry(world):
 def top_in_view(layout, obstacle, cam: int = 0) -> bool:
     """Whether the top face of ``obstacle`` projects wholly into overhead camera ``cam``'s image."""
     spec = layout.overhead_cameras[cam]
-    pos, R = overhead_pose(spec, layout.room.size)
+    pos, R = layout_overhead_pose(layout, cam)
     intr = PinholeIntrinsics.from_hfov(spec.width, spec.height_px, spec.hfov_deg)
     fp = obstacle.footprint()
     X = np.column_stack([fp, np.full(len(fp), obstacle.height)])
@@ -113,7 +113,7 @@ def _occupied_iou(layout, rim: float = 0.15, only_in_view: bool = True) -> float
     rt, ct = truth.world_to_cell(pts)
     m = grid.grid[r, c] == OCCUPIED
     t = truth.grid[rt, ct] == OCCUPIED
-    if only_in_view:  # leave out furniture whose top the camera cannot see (see the xfail below)
+    if only_in_view:  # leave out furniture whose top the camera cannot see (a camera placed by hand may not)
         hidden = [o for o in layout.furniture if not top_in_view(layout, o)]
         if hidden:
             drop = footprint_mask(hidden, truth.grid.shape, truth.origin_xy, truth.resolution)[rt, ct]
@@ -127,7 +127,7 @@ NOOBS = load_layout_file(ROOT / "conf" / "env" / "noobs.yaml")
 
 def test_overhead_map_matches_ground_truth():
     # from straight above, tables and chairs are occupied over their whole footprint
-    iou = _occupied_iou(NOOBS)
+    iou = _occupied_iou(NOOBS, only_in_view=False)
     assert iou >= 0.85, iou
 
 
@@ -139,10 +139,6 @@ def test_overhead_map_with_a_high_camera_sees_everything():
     assert _occupied_iou(lay, only_in_view=False) >= 0.85
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "odg/sim/world.py overhead_pose: the automatic height covers the room's FLOOR only, so the top "
-    "of tall furniture near a wall (noobs' 1.2 m cabinet at x 0.1-0.6) is outside the image and "
-    "is mapped unknown instead of occupied"))
 def test_auto_overhead_camera_sees_every_furniture_top():
     hidden = [(o.kind, o.center) for o in NOOBS.furniture if not top_in_view(NOOBS, o)]
     assert not hidden, f"tops outside the auto overhead camera's view: {hidden}"

@@ -300,10 +300,28 @@ def load_layout_file(path: str | Path) -> Layout:
     return parse_layout(node, source=str(p))
 
 
+def env_source_file(name: str) -> str:
+    """The file an ``env`` option was composed from (searching Hydra's config sources when a
+    Hydra app is running), for error messages; ``env=<name>`` when it cannot be told."""
+    try:
+        from hydra.core.hydra_config import HydraConfig
+
+        if HydraConfig.initialized():
+            choice = HydraConfig.get().runtime.choices.get("env", name)
+            for src in HydraConfig.get().runtime.config_sources:
+                if src.provider != "schema" and str(src.schema) == "file":
+                    f = Path(src.path) / "env" / f"{choice}.yaml"
+                    if f.is_file():
+                        return str(f)
+    except Exception:  # noqa: BLE001 - only used to word a message
+        pass
+    return f"env={name}"
+
+
 def layout_from_cfg(env_cfg: Any) -> Layout:
     """Validate a Hydra ``env`` node; the error names the env config it came from."""
     from omegaconf import OmegaConf
 
     node = OmegaConf.to_container(env_cfg, resolve=True) if OmegaConf.is_config(env_cfg) else dict(env_cfg)
-    src = node.pop("_source", None) or f"conf/env/{node.get('name', '?')}.yaml"
+    src = node.pop("_source", None) or env_source_file(node.get("name", "?"))
     return parse_layout(node, source=src)

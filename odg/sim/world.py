@@ -13,9 +13,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import pybullet as p
-import pybullet_data
-from pybullet_utils.bullet_client import BulletClient
+
+from odg.sim._quiet import bullet_client, pybullet as p, pybullet_data
 
 from odg.mapping.camera import FloorCalibration, PinholeIntrinsics, calibration_from_pose
 from odg.sim.layout import ROUND_KINDS, Layout, Obstacle, OverheadCameraSpec
@@ -91,9 +90,11 @@ _BODY_FROM_OPTICAL = np.array([[0.0, 0, 1], [-1, 0, 0], [0, -1, 0]])
 _DOWN_FROM_OPTICAL = np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]])
 
 
-def overhead_pose(spec: OverheadCameraSpec, room_size: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
+def overhead_pose(spec: OverheadCameraSpec, room_size: tuple[float, float],
+                  max_height: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """Camera centre (x, y, H) and R_world_from_optical of an overhead camera. A spec without a
-    height is placed high enough that its footprint covers the whole room with a 5 % margin."""
+    height is placed high enough that its view covers the whole room, up to the top of the
+    tallest furniture (``max_height``) at the walls, with a 5 % margin."""
     intr = PinholeIntrinsics.from_hfov(spec.width, spec.height_px, spec.hfov_deg)
     xy = spec.position if spec.position is not None else (room_size[0] / 2, room_size[1] / 2)
     R = _rot_x(math.radians(spec.tilt_deg[0])) @ _rot_y(math.radians(spec.tilt_deg[1])) @ _DOWN_FROM_OPTICAL
@@ -104,9 +105,16 @@ def overhead_pose(spec: OverheadCameraSpec, room_size: tuple[float, float]) -> t
         half_d = max(xy[1], room_size[1] - xy[1])
         tan_h = (spec.width / 2) / intr.fx
         tan_v = (spec.height_px / 2) / intr.fy
-        H = 1.05 * max(half_w / tan_h, half_d / tan_v) + 0.1
+        H = 1.05 * max(half_w / tan_h, half_d / tan_v) + max_height + 0.1
         H += 1.0 * max(abs(spec.tilt_deg[0]), abs(spec.tilt_deg[1])) / 10.0
     return np.array([xy[0], xy[1], H]), R
+
+
+def layout_overhead_pose(layout: Layout, index: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`overhead_pose` of a layout's overhead camera ``index`` (auto height sees the top
+    of its tallest furniture)."""
+    top = max([f.height for f in layout.furniture], default=0.0)
+    return overhead_pose(layout.overhead_cameras[index], layout.room.size, max_height=top)
 
 
 class World:
@@ -125,7 +133,7 @@ class World:
         self.onboard_spec = onboard
         self.physics_dt = 1.0 / physics_hz
         self._rng_colors = randomize_colors
-        self.bc = BulletClient(connection_mode=p.DIRECT)
+        self.bc = bullet_client()
         self.bc.setAdditionalSearchPath(pybullet_data.getDataPath())
         self.bc.setGravity(0, 0, -9.81)
         self.bc.setTimeStep(self.physics_dt)
@@ -231,7 +239,7 @@ class World:
     def capture_overhead(self, index: int = 0) -> DepthFrame:
         """Depth frame of overhead camera ``index`` with its calibration (world planar frame)."""
         spec = self.layout.overhead_cameras[index]
-        pos, R = overhead_pose(spec, self.layout.room.size)
+        pos, R = layout_overhead_pose(self.layout, index)
         intr = PinholeIntrinsics.from_hfov(spec.width, spec.height_px, spec.hfov_deg)
         depth, _ = self._render(pos, R, intr, near=0.1, far=max(12.0, pos[2] * 2.5))
         return DepthFrame(depth, intr, calibration_from_pose(pos, R))
