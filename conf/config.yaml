@@ -24,6 +24,9 @@ resume: true     # skip an episode whose complete record (same config hash) alre
 plot: true       # write trajectory.png
 
 hydra:
+  callbacks:
+    results_csv:
+      _target_: odg.eval.callbacks.WriteResultsCsv
   run:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${method.name}_${env.name}_p${path}_s${seed}
   sweep:

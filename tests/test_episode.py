@@ -81,6 +81,7 @@ def test_cli_single_run_and_multirun(tiny_conf_dir, tiny_checkpoint, tmp_path):
     assert len(recs) == 2
     names = sorted(p.parent.name for p in recs)
     assert names[0] != names[1] and "method=nomad" in names[0]
+    assert (sweep / "results.csv").read_text().count("\n") == 3  # header + 2 episodes, written at sweep end
     r2 = run_cli(["run.py", "-m", *common, "method=nomad,odg_full", f"hydra.sweep.dir={sweep}"])
     assert r2.returncode == 0 and r2.stdout.count("skipped") == 2
 
@@ -90,3 +91,25 @@ def test_unknown_method_is_one_line(tmp_path):
     assert r.returncode != 0
     assert "Traceback" not in r.stderr
     assert "bogus" in r.stderr
+
+
+def test_wandb_offline_run_logs_under_the_run_dir(tiny_conf_dir, tiny_checkpoint, tmp_path, monkeypatch):
+    import run as run_module
+
+    monkeypatch.setenv("WANDB_MODE", "offline")
+    monkeypatch.setenv("WANDB_SILENT", "true")
+    cfg = _cfg(tiny_conf_dir, tiny_checkpoint, "logger=wandb", "episode.time_budget_s=0.5")
+    rec = run_module.run(cfg, tmp_path)
+    assert rec["complete"]
+    runs = list((tmp_path / "wandb").glob("offline-run-*"))
+    assert len(runs) == 1, list(tmp_path.rglob("*"))[:20]
+    assert not (ROOT / "wandb").exists() or not any((ROOT / "wandb").glob("offline-run-*" + runs[0].name[-8:]))
+
+
+def test_wandb_disabled_logs_nothing(tiny_conf_dir, tiny_checkpoint, tmp_path, monkeypatch):
+    import run as run_module
+
+    monkeypatch.setenv("WANDB_MODE", "disabled")
+    cfg = _cfg(tiny_conf_dir, tiny_checkpoint, "logger=wandb", "episode.time_budget_s=0.5")
+    run_module.run(cfg, tmp_path)
+    assert not (tmp_path / "wandb").exists()
