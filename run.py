@@ -78,6 +78,9 @@ def run(cfg: DictConfig, out_dir: Path) -> dict:
 @hydra.main(version_base="1.3", config_path="conf", config_name="config")
 def main(cfg: DictConfig) -> float:
     with user_errors():
+        from odg.sim.layout import layout_from_cfg
+
+        layout_from_cfg(cfg.env)  # a bad layout fails fast, before torch and the simulator load
         rec = run(cfg, Path(HydraConfig.get().runtime.output_dir))
         return float(rec["closeness_m"]) if not math.isnan(rec["closeness_m"]) else float("inf")
 

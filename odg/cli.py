@@ -57,9 +57,72 @@ def check_group_choices(argv: list[str], conf_dir: Path) -> str | None:
     return None
 
 
+def _static_dir_prefix(value: str) -> Path | None:
+    """The leading part of a Hydra output-dir value that holds no interpolation:
+    ``outputs/${now:%Y-%m-%d}/x`` -> ``outputs``; ``/tmp/runs/a`` -> ``/tmp/runs/a``."""
+    value = value.strip().strip("'\"")
+    if "${" in value:
+        value = value[: value.index("${")]
+        value = value[: value.rfind("/") + 1] if "/" in value else ""
+    value = value.rstrip("/") or ("/" if value.startswith("/") else "")
+    return Path(value) if value else None
+
+
+def _config_output_dir(conf_dir: Path, key: str) -> str | None:
+    """``hydra.run.dir`` / ``hydra.sweep.dir`` as written in ``<conf_dir>/config.yaml``."""
+    try:
+        import yaml
+
+        node = yaml.safe_load((conf_dir / "config.yaml").read_text()) or {}
+        v = node.get("hydra", {}).get(key, {}).get("dir")
+        return v if isinstance(v, str) else None
+    except Exception:  # noqa: BLE001 - only a pre-check; Hydra reports its own errors
+        return None
+
+
+def check_output_dir(argv: list[str], conf_dir: Path) -> str | None:
+    """One-line message when the run dir (or, with ``-m``, the sweep dir) cannot be created or
+    written. Hydra creates it before any of our code runs and fails with a traceback."""
+    multirun = any(a in ("-m", "--multirun") for a in argv)
+    key = "sweep" if multirun else "run"
+    value = None
+    for a in argv:
+        k, _, v = a.lstrip("+").partition("=")
+        if k == f"hydra.{key}.dir" and _:
+            value = v
+    other_config = any(a.split("=", 1)[0] in ("--config-name", "-cn", "--config-path", "-cp", "--config-dir", "-cd")
+                       for a in argv)
+    if value is None and not other_config:  # another primary config may set another dir
+        value = _config_output_dir(conf_dir, key)
+    if value is None:
+        return None
+    target = _static_dir_prefix(value)
+    if target is None:
+        return None
+    hint = f"set hydra.{key}.dir=<a writable dir>"
+    p = target if target.is_absolute() else Path.cwd() / target
+    while not p.exists() and p != p.parent:  # the first ancestor that exists decides
+        if p.is_symlink():  # a dangling link cannot be created through
+            return f"output dir {value} cannot be created: {p} is a broken link; {hint}"
+        p = p.parent
+    if not p.is_dir():
+        return f"output dir {value} cannot be created: {p} is not a directory; {hint}"
+    if not os.access(p, os.W_OK | os.X_OK):
+        return f"output dir {value} is not writable: no write permission on {p}; {hint}"
+    return None
+
+
 def guard_cli(conf_dir: Path) -> None:
-    """Exit with one line for an unknown config-group choice on the command line."""
-    msg = check_group_choices(sys.argv[1:], conf_dir)
-    if msg is not None and not debug_enabled():
+    """Exit with one line for an unknown config-group choice on the command line, or for an
+    output dir that cannot be written (checked before Hydra creates it)."""
+    if debug_enabled():
+        return
+    argv = sys.argv[1:]
+    if any(a in ("-h", "--help", "--hydra-help", "--version", "--cfg", "-c", "--info", "-i",
+                 "--shell-completion", "-sc") or a.startswith(("--cfg=", "--info=")) for a in argv):
+        msg = check_group_choices(argv, conf_dir)  # nothing is written: skip the dir check
+    else:
+        msg = check_group_choices(argv, conf_dir) or check_output_dir(argv, conf_dir)
+    if msg is not None:
         print(f"error: {msg}", file=sys.stderr, flush=True)
         sys.exit(2)

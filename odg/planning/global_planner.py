@@ -180,6 +180,18 @@ def _fmt(xy) -> str:
 
 
 # --------------------------------------------------------------------------- public API
+def _nearest_is_occupied(grid: OccupancyGrid, rc: tuple[int, int], radius_m: float) -> bool:
+    """Whether an OCCUPIED cell lies within ``radius_m`` of cell ``rc`` (for error wording)."""
+    k = int(np.ceil(radius_m / grid.resolution)) + 1
+    r0, c0 = max(0, rc[0] - k), max(0, rc[1] - k)
+    win = grid.grid[r0:rc[0] + k + 1, c0:rc[1] + k + 1]
+    rr, cc = np.nonzero(win == OCCUPIED)
+    if len(rr) == 0:
+        return False
+    d = np.hypot(rr + r0 - rc[0], cc + c0 - rc[1]) * grid.resolution
+    return bool((d - grid.resolution / 2 <= radius_m + 1e-9).any())
+
+
 def plan_path(
     grid: OccupancyGrid,
     start_xy,
@@ -218,9 +230,15 @@ def plan_path(
         rc[name] = (int(r), int(c))
         if not np.isfinite(cm.cost[rc[name]]):
             d = max(0.0, float(cm.clearance_m[rc[name]]))
-            what = "obstacle or unknown cell" if unknown_is_lethal else "obstacle"
+            near_occ = _nearest_is_occupied(grid, rc[name], d + robot_radius)
+            if unknown_is_lethal and not near_occ:
+                raise PlanningError(
+                    f"{name} {_fmt(p)} is within robot_radius {robot_radius:.2f} m of cells the overhead "
+                    f"camera did not see (unknown, {d:.2f} m away; e.g. an occlusion shadow); move it, add "
+                    f"an overhead camera, or set planner.unknown_is_lethal=false"
+                )
             raise PlanningError(
-                f"{name} {_fmt(p)} is inside an obstacle or its robot margin: nearest {what} "
+                f"{name} {_fmt(p)} is inside an obstacle or its robot margin: nearest obstacle "
                 f"{d:.2f} m < robot_radius {robot_radius:.2f} m; move it into free space"
             )
     cells = _geodesic_cells(cm.cost, rc["start"], rc["goal"])

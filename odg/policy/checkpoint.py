@@ -101,7 +101,11 @@ def load_state_dict_file(path: str | os.PathLike) -> dict[str, torch.Tensor]:
                 f"checkpoint {path} holds pickled non-tensor objects; refusing an unsafe load "
                 "(save a plain state dict)"
             ) from None
-        raise CheckpointError(f"checkpoint {path} is corrupt or truncated ({type(e).__name__}: {msg[:160]})") from None
+        msg = msg.split(". ")[0].rstrip(".")  # torch's first sentence; the rest is advice for its developers
+        raise CheckpointError(
+            f"checkpoint {path} is corrupt or truncated ({type(e).__name__}: {msg[:160]}); "
+            "download or save it again"
+        ) from None
     if isinstance(obj, Mapping) and not _is_state_dict(obj):
         for key in _WRAPPER_KEYS:
             if key in obj and isinstance(obj[key], Mapping):
