@@ -25,7 +25,6 @@ from dataclasses import dataclass, field
 from typing import Optional, Protocol, runtime_checkable
 
 import torch
-from diffusers import DDPMScheduler
 
 from odg.policy.actions import to_positions
 
@@ -92,6 +91,8 @@ class DiffusionSampler:
         self.num_samples = num_samples
         self.horizon = horizon
         self.action_dim = action_dim
+        from diffusers import DDPMScheduler  # imported here: it costs ~1 s, and errors should not wait for it
+
         self.scheduler = DDPMScheduler(
             num_train_timesteps=num_diffusion_iters,
             beta_schedule="squaredcos_cap_v2",
