@@ -23,7 +23,7 @@ from hydra.core.hydra_config import HydraConfig  # noqa: E402
 from omegaconf import DictConfig, OmegaConf  # noqa: E402
 
 import odg.config  # noqa: E402,F401  (registers resolvers)
-from odg.cli import guard_cli, user_errors  # noqa: E402
+from odg.cli import ensure_writable_dir, guard_cli, user_errors  # noqa: E402
 from odg.errors import OdgError  # noqa: E402
 
 
@@ -46,13 +46,7 @@ def run(cfg: DictConfig, out_dir: Path) -> dict:
         if done is not None:
             print(_line(done) + " (done before: skipped)", flush=True)
             return done
-    try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        probe = out_dir / ".write_test"
-        probe.write_text("")
-        probe.unlink()
-    except OSError as e:
-        raise OdgError(f"output dir {out_dir} is not writable ({e.strerror}); set hydra.run.dir=<a writable dir>") from None
+    ensure_writable_dir(out_dir)
     t0 = time.perf_counter()
     parts = build_parts(cfg)
     policy = load_policy(cfg, parts.robot, parts.settings.rate_hz)

@@ -27,14 +27,27 @@ def user_errors():
 
 
 def _searchpath_dirs(argv: list[str]) -> list[Path]:
+    """Directories of ``hydra.searchpath=[file://...]`` overrides (user config dirs)."""
     dirs = []
     for a in argv:
-        if a.startswith("hydra.searchpath="):
+        if a.lstrip("+").startswith("hydra.searchpath="):
             for item in a.split("=", 1)[1].strip("[]").split(","):
                 item = item.strip().strip("'\"")
                 if item.startswith("file://"):
                     dirs.append(Path(item[len("file://"):]))
     return dirs
+
+
+def _yaml_problem(f: Path) -> str | None:
+    import yaml
+
+    try:
+        yaml.safe_load(f.read_text())
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        line = f" at line {mark.line + 1}" if mark is not None else ""
+        return f"{f}: not valid YAML{line}: {getattr(e, 'problem', None) or e}"
+    return None
 
 
 def check_group_choices(argv: list[str], conf_dir: Path) -> str | None:
@@ -50,10 +63,18 @@ def check_group_choices(argv: list[str], conf_dir: Path) -> str | None:
             continue
         for choice in val.split(","):
             choice = choice.strip()
-            if choice.startswith(("choice(", "range(", "glob(")) or any((r / key / f"{choice}.yaml").is_file() for r in roots):
+            if choice.startswith(("choice(", "range(", "glob(")):
+                continue
+            files = [r / key / f"{choice}.yaml" for r in roots if (r / key / f"{choice}.yaml").is_file()]
+            if files:
+                problem = _yaml_problem(files[-1])  # a later search-path entry wins in Hydra
+                if problem:
+                    return problem
                 continue
             options = sorted({p.stem for r in roots if (r / key).is_dir() for p in (r / key).glob("*.yaml")})
-            return f"unknown {key} {choice!r}; choose one of: {', '.join(options)}"
+            hint = "" if len(roots) > 1 or key != "env" else (
+                "; for a layout outside the repo add hydra.searchpath=[file:///abs/dir] with /abs/dir/env/<name>.yaml")
+            return f"unknown {key} {choice!r}; choose one of: {', '.join(options)}{hint}"
     return None
 
 
@@ -110,6 +131,17 @@ def check_output_dir(argv: list[str], conf_dir: Path) -> str | None:
     if not os.access(p, os.W_OK | os.X_OK):
         return f"output dir {value} is not writable: no write permission on {p}; {hint}"
     return None
+
+
+def ensure_writable_dir(out_dir: Path) -> None:
+    """Create ``out_dir`` and check that a file can be written there, or raise one line."""
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        probe = out_dir / ".write_test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as e:
+        raise OdgError(f"output dir {out_dir} is not writable ({e.strerror}); set hydra.run.dir=<a writable dir>") from None
 
 
 def guard_cli(conf_dir: Path) -> None:

@@ -67,7 +67,8 @@ class Parts:
     settings: Any
 
 
-def _instantiate(node: DictConfig, group: str) -> Any:
+def instantiate_part(node: DictConfig, group: str) -> Any:
+    """``hydra.utils.instantiate`` with a one-line :class:`OdgError` naming the group."""
     from hydra.errors import InstantiationException
     from hydra.utils import instantiate
 
@@ -93,14 +94,14 @@ def build_parts(cfg: DictConfig) -> Parts:
         raise OdgError(f"episode: {e}") from None
     return Parts(
         layout=layout,
-        guidance=_instantiate(cfg.guidance, "guidance"),
-        selector=_instantiate(cfg.selector, "selector"),
-        planner=_instantiate(cfg.planner, "planner"),
-        segmenter=_instantiate(cfg.segmenter, "segmenter"),
-        mapper=_instantiate(cfg.mapper.overhead, "mapper.overhead"),
-        bev=_instantiate(cfg.mapper.bev, "mapper.bev"),
-        robot=_instantiate(cfg.robot, "robot"),
-        camera=_instantiate(cfg.camera, "camera"),
+        guidance=instantiate_part(cfg.guidance, "guidance"),
+        selector=instantiate_part(cfg.selector, "selector"),
+        planner=instantiate_part(cfg.planner, "planner"),
+        segmenter=instantiate_part(cfg.segmenter, "segmenter"),
+        mapper=instantiate_part(cfg.mapper.overhead, "mapper.overhead"),
+        bev=instantiate_part(cfg.mapper.bev, "mapper.bev"),
+        robot=instantiate_part(cfg.robot, "robot"),
+        camera=instantiate_part(cfg.camera, "camera"),
         settings=settings,
     )
 

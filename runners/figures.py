@@ -11,14 +11,12 @@ from __future__ import annotations
 
 import argparse
 import sys
-import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from odg.cli import user_errors  # noqa: E402
-from odg.errors import OdgError  # noqa: E402
 
 
 @dataclass
@@ -120,18 +118,10 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=None, help="output dir (default: the sweep dir)")
     args = ap.parse_args(argv)
     with user_errors():
-        from odg.eval.results import collect_records
+        from odg.eval.results import load_sweep_records
 
         sweep = args.sweep_dir
-        if not sweep.is_dir():
-            raise OdgError(f"sweep directory {sweep} does not exist")
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            records = collect_records(sweep)
-        for w in caught:
-            print(f"warning: {w.message}", file=sys.stderr)
-        if not records:
-            raise OdgError(f"no complete episode.json records below {sweep}")
+        records = load_sweep_records(sweep)
         out = args.out or sweep
         out.mkdir(parents=True, exist_ok=True)
         ctx = SweepContext(sweep_dir=sweep, out_dir=out, records=records)

@@ -42,116 +42,16 @@ sys.path.insert(0, str(ROOT))
 
 import hydra  # noqa: E402
 from hydra.core.hydra_config import HydraConfig  # noqa: E402
-from omegaconf import DictConfig, OmegaConf  # noqa: E402
+from omegaconf import DictConfig  # noqa: E402
 
 import odg.config  # noqa: E402,F401  (registers resolvers)
-from odg.cli import debug_enabled, user_errors  # noqa: E402
-from odg.errors import LayoutError, OdgError, PlanningError  # noqa: E402
+from odg.cli import ensure_writable_dir, guard_cli, user_errors  # noqa: E402
+from odg.config import instantiate_part  # noqa: E402
+from odg.sim.layout import layout_from_cfg  # noqa: E402
+from odg.errors import PlanningError  # noqa: E402
 
 CONF_DIR = ROOT / "conf"
 DEFAULT_RUN_DIR = "outputs/plan/${env.name}/${now:%Y-%m-%d_%H-%M-%S}"
-
-
-# ---------------------------------------------------------------------------------------------
-# command line checks Hydra would otherwise answer with a multi-line report
-
-
-def _searchpath_dirs(argv: list[str]) -> list[Path] | None:
-    """Directories of ``hydra.searchpath=[...]`` overrides (None if one is not a plain dir)."""
-    dirs: list[Path] = []
-    for a in argv:
-        m = re.match(r"^\+{0,2}hydra\.searchpath=(.*)$", a)
-        if not m:
-            continue
-        body = m.group(1).strip().strip("[]")
-        for item in filter(None, (s.strip().strip("'\"") for s in body.split(","))):
-            if item.startswith("file://"):
-                dirs.append(Path(item[len("file://"):]))
-            elif "://" in item:
-                return None  # pkg:// and the like: leave the check to Hydra
-            else:
-                dirs.append(Path(item))
-    return dirs
-
-
-def _env_file(name: str, dirs: list[Path]) -> Path | None:
-    for d in dirs:
-        for ext in (".yaml", ".yml"):
-            f = d / "env" / f"{name}{ext}"
-            if f.is_file():
-                return f
-    return None
-
-
-def precheck_env(argv: list[str]) -> None:
-    """Fail with one line on an unknown ``env=`` choice or an env file that is not valid YAML."""
-    import yaml
-
-    choice = None
-    for a in argv:
-        m = re.match(r"^\+{0,2}env=(.*)$", a)
-        if m:
-            choice = m.group(1).strip().strip("'\"")
-    extra = _searchpath_dirs(argv)
-    if choice is None or extra is None or not re.fullmatch(r"[\w.\-/]+", choice):
-        return  # default env, a sweep (a,b) or an exotic search path: Hydra handles it
-    dirs = [CONF_DIR] + extra
-    f = _env_file(choice, dirs)
-    if f is None:
-        names = sorted({p.stem for d in dirs for p in (d / "env").glob("*.y*ml")})
-        where = ", ".join(str(d / "env") for d in dirs)
-        raise LayoutError(f"env={choice}: no {choice}.yaml in {where}; available: {', '.join(names) or 'none'}"
-                          + ("" if extra else "; for a layout outside the repo add "
-                             "'hydra.searchpath=[file:///abs/dir]' with /abs/dir/env/<name>.yaml"))
-    try:
-        yaml.safe_load(f.read_text())
-    except yaml.YAMLError as e:
-        mark = getattr(e, "problem_mark", None)
-        line = f" at line {mark.line + 1}" if mark is not None else ""
-        raise LayoutError(f"{f}: not valid YAML{line}: {getattr(e, 'problem', None) or e}") from None
-
-
-def env_source(choice: str) -> str | None:
-    """Path of the env YAML Hydra composed (for error messages naming the user's file)."""
-    try:
-        rt = HydraConfig.get().runtime
-        dirs = [Path(s.path) for s in rt.config_sources if s.schema == "file"]
-    except Exception:  # noqa: BLE001
-        return None
-    f = _env_file(choice, dirs)
-    return str(f) if f is not None else None
-
-
-# ---------------------------------------------------------------------------------------------
-# the job
-
-
-def _instantiate(node: DictConfig, group: str):
-    from hydra.errors import InstantiationException
-    from hydra.utils import instantiate
-
-    try:
-        return instantiate(node)
-    except InstantiationException as e:
-        cause = e.__cause__ or e
-        raise OdgError(f"{group}: cannot build {node.get('_target_', '?')}: {str(cause).splitlines()[0]}") from None
-
-
-def _layout(cfg: DictConfig):
-    from odg.sim.layout import layout_from_cfg
-
-    node = OmegaConf.to_container(cfg.env, resolve=True)
-    if not isinstance(node, dict):
-        raise LayoutError(f"env: expected a mapping, got {type(node).__name__}")
-    choice = None
-    try:
-        choice = HydraConfig.get().runtime.choices.get("env")
-    except Exception:  # noqa: BLE001
-        pass
-    src = env_source(choice) if choice else None
-    if src and "_source" not in node:
-        node["_source"] = src
-    return layout_from_cfg(node)
 
 
 def path_entry(k: int, spec, seg, length_m: float) -> dict:
@@ -167,23 +67,17 @@ def path_entry(k: int, spec, seg, length_m: float) -> dict:
 
 
 def plan_env(cfg: DictConfig, out_dir: Path) -> list[dict]:
-    layout = _layout(cfg)
+    layout = layout_from_cfg(cfg.env)
     from odg.eval.episode import build_map
     from odg.planning.report import map_figure, segments_figure
     from odg.sim.world import World
 
-    mapper = _instantiate(cfg.mapper.overhead, "mapper.overhead")
-    planner = _instantiate(cfg.planner, "planner")
-    segmenter = _instantiate(cfg.segmenter, "segmenter")
-    robot = _instantiate(cfg.robot, "robot")
-    camera = _instantiate(cfg.camera, "camera")
-    try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        probe = out_dir / ".write_test"
-        probe.write_text("")
-        probe.unlink()
-    except OSError as e:
-        raise OdgError(f"output dir {out_dir} is not writable ({e.strerror}); set hydra.run.dir=<a writable dir>") from None
+    mapper = instantiate_part(cfg.mapper.overhead, "mapper.overhead")
+    planner = instantiate_part(cfg.planner, "planner")
+    segmenter = instantiate_part(cfg.segmenter, "segmenter")
+    robot = instantiate_part(cfg.robot, "robot")
+    camera = instantiate_part(cfg.camera, "camera")
+    ensure_writable_dir(out_dir)
 
     with World(layout, robot=robot, onboard=camera) as world:
         frames, grid = build_map(world, mapper)
@@ -223,7 +117,6 @@ def _argv_with_default_run_dir(argv: list[str]) -> list[str]:
 
 
 if __name__ == "__main__":
-    with user_errors():
-        precheck_env(sys.argv[1:])
     sys.argv = _argv_with_default_run_dir(sys.argv)
+    guard_cli(CONF_DIR)
     main()

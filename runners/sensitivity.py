@@ -10,13 +10,11 @@ from __future__ import annotations
 
 import argparse
 import sys
-import warnings
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from odg.cli import user_errors  # noqa: E402
-from odg.errors import OdgError  # noqa: E402
 
 
 def main(argv=None) -> int:
@@ -29,13 +27,9 @@ def main(argv=None) -> int:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
 
-        from odg.eval.results import collect_records
+        from odg.eval.results import load_sweep_records
 
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            recs = collect_records(a.sweep_dir)
-        if not recs:
-            raise OdgError(f"no complete episode.json records below {a.sweep_dir}")
+        recs = load_sweep_records(a.sweep_dir)
         rows = [{"method": r["method"], "w": r["config"]["guidance"].get("weight"),
                  "eta": r["config"]["guidance"].get("step_size"), "success": float(r["success"]),
                  "spl": r["spl"], "collided": float(r["collided"]), "closeness_m": r["closeness_m"]} for r in recs]

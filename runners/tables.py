@@ -12,13 +12,11 @@ from __future__ import annotations
 
 import argparse
 import sys
-import warnings
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from odg.cli import user_errors  # noqa: E402
-from odg.errors import OdgError  # noqa: E402
 
 
 def main(argv=None) -> int:
@@ -29,19 +27,11 @@ def main(argv=None) -> int:
                     help="also log results.csv as a wandb table (offline unless WANDB_MODE=online)")
     args = ap.parse_args(argv)
     with user_errors():
-        from odg.eval.results import collect_records, records_to_frame, write_results_csv
+        from odg.eval.results import load_sweep_records, records_to_frame, write_results_csv
         from odg.eval.tables import all_tables, summary_text
 
         sweep = args.sweep_dir
-        if not sweep.is_dir():
-            raise OdgError(f"sweep directory {sweep} does not exist")
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            records = collect_records(sweep)
-        for w in caught:
-            print(f"warning: {w.message}", file=sys.stderr)
-        if not records:
-            raise OdgError(f"no complete episode.json records below {sweep}")
+        records = load_sweep_records(sweep)
         csv = write_results_csv(sweep, records)
         df = records_to_frame(records)
         out = args.out or sweep

@@ -141,3 +141,23 @@ def read_results_csv(path: str | Path) -> pd.DataFrame:
         if c in df:
             df[c] = df[c].astype(str)
     return sort_frame(df)
+
+
+def load_sweep_records(sweep_dir: str | Path) -> list[dict]:
+    """Complete records of a sweep for the runners: skipped files reported on stderr, and a
+    one-line :class:`~odg.errors.OdgError` for a missing dir or a sweep without records."""
+    import sys
+
+    from odg.errors import OdgError
+
+    sweep = Path(sweep_dir)
+    if not sweep.is_dir():
+        raise OdgError(f"sweep directory {sweep} does not exist")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        records = collect_records(sweep)
+    for w in caught:
+        print(f"warning: {w.message}", file=sys.stderr)
+    if not records:
+        raise OdgError(f"no complete episode.json records below {sweep}")
+    return records
