@@ -38,4 +38,4 @@ hydra:
       override_dirname:
         kv_sep: "="
         item_sep: ","
-        exclude_keys: [sweep_name, resume, plot, hydra.launcher.n_jobs, logger, hydra.searchpath, hydra/launcher]
+        exclude_keys: [sweep, +sweep, sweep_name, resume, plot, hydra.launcher.n_jobs, logger, hydra.searchpath, hydra/launcher]

@@ -246,3 +246,14 @@ def test_body_direction():
     np.testing.assert_allclose(body_direction((1, 1, np.pi / 2), (2, 1)), (0, -1), atol=1e-12)
     np.testing.assert_allclose(body_direction((0, 0, np.pi), (-1, -1)), np.array([1, 1]) / np.sqrt(2), atol=1e-12)
     np.testing.assert_allclose(body_direction((0, 0, 0.3), (0, 0)), (1, 0))
+
+
+def test_tracker_survives_progress_at_the_end_and_wandering_off():
+    """Regression: a robot at or past the last path point once made the projection window empty."""
+    from odg.planning.waypoints import ActiveWaypointTracker
+
+    pts = np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]])
+    t = ActiveWaypointTracker(pts, np.array([0, 2]))
+    for xy in ([2.5, 0.0], [5.0, 3.0], [-3.0, 0.0], [2.0, 0.0]):
+        active, seg = t.update(xy)
+        assert np.allclose(active, [2.0, 0.0]) and seg == 0

@@ -64,8 +64,9 @@ class ActiveWaypointTracker:
     def _project(self, xy: np.ndarray) -> float:
         """Arc length of the closest point of the path within the window ahead of progress."""
         s0, s1 = self.progress_m, self.progress_m + self.projection_window
-        i0 = max(0, int(np.searchsorted(self._arc, s0, side="right")) - 1)
-        i1 = min(len(self._seg), int(np.searchsorted(self._arc, s1, side="right")))
+        n = len(self._seg)
+        i0 = min(n - 1, max(0, int(np.searchsorted(self._arc, s0, side="right")) - 1))
+        i1 = min(n, int(np.searchsorted(self._arc, s1, side="right")))
         i1 = max(i1, i0 + 1)
         a, ab, l2 = self.points[i0:i1], self._seg[i0:i1], self._seg_len2[i0:i1]
         t = np.where(l2 > 0, np.einsum("ij,ij->i", xy - a, ab) / np.where(l2 > 0, l2, 1.0), 0.0)

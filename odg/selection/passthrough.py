@@ -12,6 +12,8 @@ class PassThroughSelector:
     """Same interface as :class:`~odg.selection.traversability.TraversabilitySelector`; returns
     the normalised ``d_hat`` with ``phi_deg = 0`` (one candidate, admissible, cost 0)."""
 
+    needs_bev = False  # the episode loop skips the BEV for it
+
     def select(self, bev: BEVGrid | None, d_hat) -> Selection:
         d = _unit(d_hat)
         return Selection(
