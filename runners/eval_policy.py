@@ -10,7 +10,8 @@ a random free start, for ``--seconds`` of simulated time each:
   per minute (must be clearly lower), distance travelled per minute (must not stand still);
 * multimodality: mean pairwise distance between the 8 sampled endpoints (m), per cycle;
 * goal-conditioned mode: a goal image taken 2-3 m ahead along a planned path in sparse rooms;
-  success when the robot ends within 0.5 m of the goal's position.
+  success when the robot ends within 0.5 m of the goal's position (it stops at 0.3 m), and
+  "reached" when it passed within 0.5 m at any time.
 
 Prints a table and writes ``policy_eval.json`` and ``policy_eval.png`` to ``--out``.
 """
@@ -195,6 +196,9 @@ def main(argv=None) -> int:
             "random_distance_per_min_m": float(np.mean([r["random"]["distance_m"] for r in rows]) / minutes),
             "nomad_endpoint_spread_m": float(np.mean([r["nomad"]["spread_m"] for r in rows])),
             "goal_success_rate": float(np.mean([g["success"] for g in goals])) if goals else float("nan"),
+            # NoMaD stops at a goal by its topological graph, which a single goal image lacks: also
+            # report how often the robot passed within the success radius of the goal
+            "goal_reached_rate": float(np.mean([g["best_dist_m"] <= 0.5 for g in goals])) if goals else float("nan"),
             "goal_trials": len(goals),
             "goal_mean_final_dist_m": float(np.mean([g["final_dist_m"] for g in goals])) if goals else float("nan"),
             "goal_mean_start_dist_m": float(np.mean([g["start_dist_m"] for g in goals])) if goals else float("nan"),
