@@ -127,8 +127,6 @@ def fig5_from_record(record: dict, step: int | None = None) -> Figure:
 
 def fig7_from_record(record: dict) -> Figure | None:
     """The recorded step whose selected direction deviates most from the desired one."""
-    from odg.mapping.bev import traversability_bev
-
     d = np.asarray(record["log"]["d_hat"])
     s = np.asarray(record["log"]["direction"])
     if len(d) == 0:
@@ -140,8 +138,7 @@ def fig7_from_record(record: dict) -> Figure | None:
         traj = np.asarray(record["trajectory"])
         scene.world.spawn_robot(*traj[step])
         f = scene.world.onboard_frame()
-        bev = parts.bev(f.depth.depth, f.depth.intrinsics, f.depth.calibration, robot_radius=parts.robot.radius) \
-            if callable(parts.bev) else traversability_bev(f.depth.depth, f.depth.intrinsics, f.depth.calibration)
+        bev = parts.bev(f.depth.depth, f.depth.intrinsics, f.depth.calibration, robot_radius=parts.robot.radius)
         sel = parts.selector.select(bev, d[step])
         title = f"{record['env']} path {record['path']} seed {record['seed']}, step {step}: deviation {sel.phi_deg:+.0f}°"
         return selection_figure(bev, d[step], sel.direction, sel.admissible, sel.headings_rad, title)

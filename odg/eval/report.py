@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from odg.eval.episode import EpisodeResult, Scene
@@ -33,7 +34,7 @@ def build_record(cfg: DictConfig, config_hash: str, scene: Scene, result: Episod
         "odometry": result.odometry.tolist(),
         "planned_path": scene.segmentation.points.tolist(),
         "breakpoints": [int(b) for b in scene.segmentation.breakpoints],
-        "headings_deg": [float(h) for h in (scene.segmentation.headings * 180.0 / 3.141592653589793)],
+        "headings_deg": [float(h) for h in np.degrees(scene.segmentation.headings)],
         "post_map_obstacles": [o.footprint().tolist() for o in scene.post_map],
         "stage_ms": result.stage_ms,
         "scene_timings_s": scene.timings,

@@ -16,7 +16,7 @@ import numpy as np
 import torch
 
 from odg.planning.global_planner import inflated_costmap, plan_path
-from odg.policy.preprocess import IMAGE_SIZE
+from odg.policy.preprocess import resize_unit
 from odg.sim.groundtruth import scene_grid
 from odg.sim.procgen import generate_office
 from odg.sim.world import OnboardCameraSpec, RobotSpec, World
@@ -34,9 +34,7 @@ class DataGenConfig:
 def resize_frame(rgb: np.ndarray) -> np.ndarray:
     """HxWx3 uint8 -> 96x96x3 uint8 with the deployment resize (bicubic, antialiased)."""
     x = torch.from_numpy(np.ascontiguousarray(rgb)).permute(2, 0, 1)[None].float() / 255.0
-    w, h = IMAGE_SIZE
-    x = torch.nn.functional.interpolate(x, size=(h, w), mode="bicubic", align_corners=False, antialias=True)
-    return (x.clamp(0, 1)[0].permute(1, 2, 0).numpy() * 255.0 + 0.5).astype(np.uint8)
+    return (resize_unit(x)[0].permute(1, 2, 0).numpy() * 255.0 + 0.5).astype(np.uint8)
 
 
 def _sample_free(clear: np.ndarray, origin, res: float, rng: np.random.Generator, min_clear: float):

@@ -14,11 +14,20 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-__all__ = ["IMAGENET_MEAN", "IMAGENET_STD", "IMAGE_SIZE", "frame_to_tensor", "transform_frames"]
+__all__ = ["IMAGENET_MEAN", "IMAGENET_STD", "IMAGE_SIZE", "resize_unit", "frame_to_tensor", "transform_frames"]
 
 IMAGENET_MEAN = (0.485, 0.456, 0.406)
 IMAGENET_STD = (0.229, 0.224, 0.225)
 IMAGE_SIZE = (96, 96)  # (width, height) as in nomad.yaml; square, so the order is moot
+
+
+def resize_unit(x: torch.Tensor, image_size: tuple[int, int] = IMAGE_SIZE) -> torch.Tensor:
+    """(B, 3, H, W) images in [0, 1] -> (B, 3, h, w): bicubic, antialiased, clamped to [0, 1]
+    (the one resize shared by deployment and the training data)."""
+    w, h = image_size
+    if x.shape[-2:] != (h, w):
+        x = F.interpolate(x, size=(h, w), mode="bicubic", align_corners=False, antialias=True).clamp(0.0, 1.0)
+    return x
 
 
 def frame_to_tensor(frame: np.ndarray | torch.Tensor, image_size: tuple[int, int] = IMAGE_SIZE) -> torch.Tensor:
@@ -30,10 +39,7 @@ def frame_to_tensor(frame: np.ndarray | torch.Tensor, image_size: tuple[int, int
     x = x.permute(2, 0, 1).unsqueeze(0).float()
     if not is_float:  # uint8 0..255; float frames are taken as already in [0, 1]
         x = x / 255.0
-    w, h = image_size
-    if x.shape[-2:] != (h, w):
-        x = F.interpolate(x, size=(h, w), mode="bicubic", align_corners=False, antialias=True)
-        x = x.clamp(0.0, 1.0)
+    x = resize_unit(x, image_size)
     mean = torch.tensor(IMAGENET_MEAN).view(1, 3, 1, 1)
     std = torch.tensor(IMAGENET_STD).view(1, 3, 1, 1)
     return ((x - mean) / std)[0]
