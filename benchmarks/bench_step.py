@@ -1,16 +1,22 @@
 """Control-cycle latency against a faithful replica of NoMaD's official exploration step.
 
-    python benchmarks/bench_step.py [--repeats 30] [--threads 1] [--checkpoint PATH]
+    python benchmarks/bench_step.py [--repeats 30] [--threads 1] [--checkpoint PATH] [--profile]
 
 The replica follows visualnav-transformer ``deployment/src/explore.py``: every cycle it
 re-encodes all 4 context frames and a (random) goal image through ``vision_encoder`` with the goal
-masked, repeats the context for 8 samples and runs 10 DDPM steps. Our cycle (``PolicyRunner``)
-encodes only the newest frame (tokens of the previous 3 are kept), skips the goal encoder when the
-goal is masked, and runs the same sampler; guidance variants add their cost gradient in the last
-3 steps. Both run on the same model and inputs; the benchmark asserts that, for the same noise,
-the two give the same trajectories. Medians over ``--repeats`` cycles, all measured side by side.
+masked, repeats the context for 8 samples and runs 10 DDPM steps, all eager PyTorch. Our cycle
+(``PolicyRunner``) encodes only the newest frame (the tokens of the previous 3 are kept), skips
+the goal encoder when the goal is masked, runs the networks through an inference engine
+(``policy.engine``: eager | exact | fast), adds the direction-cost gradient (Eq. 5/6) in the last
+3 steps and computes the onboard BEV + heading selection (Eq. 7) and the PD command. Both run on
+the same model and inputs, side by side; the benchmark asserts that for the same noise they give
+the same trajectories (``eager``/``exact``: bit for bit against our eager path, ``fast``: to float
+rounding: relative 1e-5, plus 1e-4 absolute when guided; all within a relative 1e-5 of the
+official replica, whose own batched encoder differs from per-frame encoding at that level). Medians over ``--repeats`` cycles. The
+simulator's own stages (onboard render, physics) are timed on the noobs office for completeness.
 
-Last line, for scripts: ``ratio cycle/official=<x> guidance_overhead=<y>``.
+Last line, for scripts: ``ratio cycle/official=<x> guidance_overhead=<y>`` (default engine,
+full-size model).
 """
 
 from __future__ import annotations
@@ -26,14 +32,20 @@ import torch
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from odg.control.pd import pd_control  # noqa: E402
 from odg.guidance.base import GuidanceTarget  # noqa: E402
 from odg.guidance.direction import DirectionGuidance  # noqa: E402
 from odg.guidance.goal import GoalGuidance  # noqa: E402
+from odg.mapping.bev import traversability_bev  # noqa: E402
 from odg.policy.actions import to_positions  # noqa: E402
 from odg.policy.checkpoint import load_nomad  # noqa: E402
+from odg.policy.engine import ENGINES  # noqa: E402
 from odg.policy.nomad import build_nomad  # noqa: E402
 from odg.policy.preprocess import transform_frames  # noqa: E402
 from odg.policy.runtime import PolicyRunner  # noqa: E402
+from odg.selection.traversability import TraversabilitySelector  # noqa: E402
+
+DEFAULT_ENGINE = "fast"
 
 
 @torch.no_grad()
@@ -53,46 +65,132 @@ def official_explore_step(model, sampler, context_frames, generator, num_samples
     return to_positions(naction)
 
 
-def _median_ms(fn, repeats):
-    ts = []
-    for _ in range(repeats):
-        t = time.perf_counter()
+def _interleaved(fns: dict, repeats: int) -> dict:
+    """Median ms of each callable, run round-robin (one call of each per round) so that a
+    machine that slows down mid-run slows every entry alike and the ratios stay fair. An entry
+    may be ``(setup, fn)``: ``setup`` runs untimed right before ``fn`` (to give every sampling
+    variant the same cache state: just after a frame was encoded, as in the real cycle)."""
+    fns = {k: v if isinstance(v, tuple) else (None, v) for k, v in fns.items()}
+    for setup, fn in fns.values():  # warm-up (first traced call, allocator)
+        if setup:
+            setup()
         fn()
-        ts.append(time.perf_counter() - t)
-    return float(np.median(ts) * 1e3)
+    ts = {k: [] for k in fns}
+    for _ in range(repeats):
+        for k, (setup, fn) in fns.items():
+            if setup:
+                setup()
+            t = time.perf_counter()
+            fn()
+            ts[k].append(time.perf_counter() - t)
+    return {k: float(np.median(v) * 1e3) for k, v in ts.items()}
 
 
-def bench(model, label, repeats, frames):
-    runner = PolicyRunner(model)
+class _Scene:
+    """The noobs office with the robot at path 1's start: real frames for render/BEV/physics."""
+
+    def __init__(self):
+        from hydra import compose, initialize_config_dir
+
+        from odg.config import CONF_DIR, build_parts
+        from odg.sim.world import World
+
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+            cfg = compose(config_name="config", overrides=["env=noobs"])
+        parts = build_parts(cfg)
+        self.robot = parts.robot
+        self.world = World(parts.layout, robot=parts.robot, onboard=parts.camera)
+        s = parts.layout.path(1).start
+        self.world.spawn_robot(s[0], s[1], np.radians(s[2]))
+        self.frame = self.world.onboard_frame()
+        self.selector = TraversabilitySelector()
+
+    def bev_select(self, d_hat):
+        f = self.frame.depth
+        grid = traversability_bev(f.depth, f.intrinsics, f.calibration, robot_radius=self.robot.radius)
+        return self.selector.select(grid, d_hat).direction
+
+
+def bench(model, label, repeats, frames, scene, engines):
+    target = GuidanceTarget(direction=np.array([0.6, 0.8]), waypoint=np.array([1.0, 1.0]), metres_per_unit=0.0775)
+    dg, gg = DirectionGuidance(), GoalGuidance()
+    ref = PolicyRunner(model, engine="eager")
+    for f in frames[:4]:
+        ref.observe(f)
+    off = official_explore_step(model, ref.sampler, frames[:4], torch.Generator().manual_seed(7))
+    ref_pos = ref.act(torch.Generator().manual_seed(7)).result.positions
+    ref_dir = ref.act(torch.Generator().manual_seed(7), dg.bind(target), dg.guide_steps).result.positions
+    g = torch.Generator().manual_seed(0)
+    fns = {"official_step": lambda: official_explore_step(model, ref.sampler, frames[:4], g)}
+    diffs = {}
+    for name in engines:
+        runner = PolicyRunner(model, engine=name)
+        for f in frames[:4]:
+            runner.observe(f)
+        ours = runner.act(torch.Generator().manual_seed(7)).result.positions
+        ours_dir = runner.act(torch.Generator().manual_seed(7), dg.bind(target), dg.guide_steps).result.positions
+        diffs[name] = float((off - ours).abs().max())
+        assert torch.allclose(off, ours, atol=1e-5, rtol=1e-5), (name, diffs[name])
+        if name in ("eager", "exact"):
+            assert torch.equal(ours, ref_pos) and torch.equal(ours_dir, ref_dir), name
+        else:  # the cosine cost's curvature (1/|delta|) amplifies rounding a little: 1e-4 units
+            assert torch.allclose(ours_dir, ref_dir, atol=1e-4, rtol=1e-5), (name, float((ours_dir - ref_dir).abs().max()))
+
+        def cycle(runner=runner, i=[4]):
+            runner.observe(frames[i[0] % len(frames)])
+            i[0] += 1
+            scene.bev_select(target.direction)
+            out = runner.act(g, dg.bind(target), dg.guide_steps)
+            pd_control(out.positions_m[0, 2], dt=0.25, max_v=0.31, max_w=1.9)
+
+        def enc(runner=runner):
+            runner.observe(frames[1])
+
+        fns.update({
+            f"{name}/encode": lambda runner=runner: runner.observe(frames[0]),
+            f"{name}/sample_unguided": (enc, lambda runner=runner: runner.act(g)),
+            f"{name}/sample_direction": (enc, lambda runner=runner: runner.act(g, dg.bind(target), dg.guide_steps)),
+            f"{name}/sample_goal": (enc, lambda runner=runner: runner.act(g, gg.bind(target), gg.guide_steps)),
+            f"{name}/cycle": cycle,
+        })
+    fns["bev_select"] = lambda: scene.bev_select(target.direction)
+    fns["pd"] = lambda: pd_control(np.array([0.5, 0.1]), dt=0.25, max_v=0.31, max_w=1.9)
+    t = _interleaved(fns, repeats)
+    res = {"official_step": t["official_step"]}
+    print(f"\n[{label}]  official explore.py step (replica): {res['official_step']:.2f} ms; "
+          f"BEV + selection {t['bev_select']:.2f} ms, PD {t['pd'] * 1e3:.1f} us")
+    print(f"  {'engine':7s} {'encode':>8s} {'unguided':>9s} {'direction':>9s} {'goal':>8s} "
+          f"{'cycle':>8s} {'ratio':>6s} {'guid.ovh':>8s}  max|diff| vs official")
+    for name in engines:
+        r = {k.split("/", 1)[1]: v for k, v in t.items() if k.startswith(name + "/")}
+        r["bev_select"], r["pd"], r["max_diff"] = t["bev_select"], t["pd"], diffs[name]
+        r["ratio"] = r["cycle"] / res["official_step"]
+        r["guidance_overhead"] = max(r["sample_direction"], r["sample_goal"]) / r["sample_unguided"] - 1.0
+        res[name] = r
+        print(f"  {name:7s} {r['encode']:8.2f} {r['sample_unguided']:9.2f} {r['sample_direction']:9.2f} "
+              f"{r['sample_goal']:8.2f} {r['cycle']:8.2f} {r['ratio']:6.3f} {r['guidance_overhead']:8.3f}  {diffs[name]:.1e}")
+    return res
+
+
+def _profile(model, frames):
+    """torch.profiler table of 20 default-engine cycles (self CPU time, top ops)."""
+    from torch.profiler import profile
+
+    runner = PolicyRunner(model, engine=DEFAULT_ENGINE)
     for f in frames[:4]:
         runner.observe(f)
-    target = GuidanceTarget(direction=np.array([0.6, 0.8]), waypoint=np.array([1.0, 1.0]), metres_per_unit=runner.metres_per_unit)
-    dg, gg = DirectionGuidance(), GoalGuidance()
-    # equality: same noise -> same trajectories
-    off = official_explore_step(model, runner.sampler, frames[:4], torch.Generator().manual_seed(7))
-    ours = runner.act(torch.Generator().manual_seed(7)).result.positions
-    assert torch.allclose(off, ours, atol=1e-4), float((off - ours).abs().max())
     g = torch.Generator().manual_seed(0)
-    i = [4]
-
-    def cycle(guid=None, steps=0):
-        runner.observe(frames[i[0] % len(frames)])
-        i[0] += 1
-        runner.act(g, guid, steps)
-
-    res = {
-        "official_step": _median_ms(lambda: official_explore_step(model, runner.sampler, frames[:4], g), repeats),
-        "encode": _median_ms(lambda: runner.observe(frames[0]), repeats),
-        "sample_unguided": _median_ms(lambda: runner.act(g), repeats),
-        "sample_direction": _median_ms(lambda: runner.act(g, dg.bind(target), dg.guide_steps), repeats),
-        "sample_goal": _median_ms(lambda: runner.act(g, gg.bind(target), gg.guide_steps), repeats),
-        "cycle_unguided": _median_ms(cycle, repeats),
-        "cycle_direction": _median_ms(lambda: cycle(dg.bind(target), dg.guide_steps), repeats),
-    }
-    print(f"\n[{label}]")
-    for k, v in res.items():
-        print(f"  {k:18s} {v:8.2f} ms")
-    return res
+    target = GuidanceTarget(direction=np.array([0.6, 0.8]), waypoint=np.array([1.0, 1.0]), metres_per_unit=0.0775)
+    dg = DirectionGuidance()
+    for _ in range(3):
+        runner.observe(frames[0])
+        runner.act(g, dg.bind(target), dg.guide_steps)
+    with profile() as p:
+        for i in range(20):
+            runner.observe(frames[i % len(frames)])
+            runner.act(g, dg.bind(target), dg.guide_steps)
+    print("\n[torch.profiler, 20 cycles, default engine, full-size model]")
+    print(p.key_averages().table(sort_by="self_cpu_time_total", row_limit=12))
 
 
 def main(argv=None) -> int:
@@ -100,17 +198,32 @@ def main(argv=None) -> int:
     ap.add_argument("--repeats", type=int, default=30)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--checkpoint", default=str(ROOT / "odg/assets/nomad_sim.pth"))
+    ap.add_argument("--engines", default=",".join(ENGINES), help="comma-separated subset of " + ",".join(ENGINES))
+    ap.add_argument("--profile", action="store_true", help="also print a torch.profiler table")
     a = ap.parse_args(argv)
+    engines = [e for e in a.engines.split(",") if e]
+    if DEFAULT_ENGINE not in engines:
+        engines.append(DEFAULT_ENGINE)
     torch.set_num_threads(a.threads)
     rng = np.random.default_rng(0)
     frames = [rng.integers(0, 255, (120, 160, 3), dtype=np.uint8) for _ in range(8)]
-    print(f"torch {torch.__version__}, {a.threads} thread(s), {a.repeats} repeats")
-    full = bench(build_nomad().eval(), "full-size NoMaD (random weights)", a.repeats, frames)
-    sim = bench(load_nomad(a.checkpoint), "shipped sim checkpoint", a.repeats, frames)
-    ratio = full["cycle_direction"] / full["official_step"]
-    overhead = max(full["sample_direction"], full["sample_goal"]) / full["sample_unguided"] - 1.0
-    print(f"\nsim checkpoint: cycle/official = {sim['cycle_direction'] / sim['official_step']:.3f}")
-    print(f"ratio cycle/official={ratio:.3f} guidance_overhead={overhead:.3f}")
+    print(f"torch {torch.__version__}, {torch.get_num_threads()} thread(s), {a.repeats} repeats")
+    scene = _Scene()
+    try:
+        sim_stage = _interleaved({"render": scene.world.onboard_frame,
+                                  "physics": lambda: scene.world.step(0.2, 0.3, 0.25)}, a.repeats)
+        print(f"simulator: onboard render {sim_stage['render']:.2f} ms, physics step (0.25 s) {sim_stage['physics']:.2f} ms")
+        torch.manual_seed(0)  # the random weights of the full-size model
+        full_model = build_nomad().eval()
+        full = bench(full_model, "full-size NoMaD (random weights)", a.repeats, frames, scene, engines)
+        sim = bench(load_nomad(a.checkpoint), "shipped sim checkpoint", a.repeats, frames, scene, engines)
+        if a.profile:
+            _profile(full_model, frames)
+    finally:
+        scene.world.close()
+    d = full[DEFAULT_ENGINE]
+    print(f"\nsim checkpoint ({DEFAULT_ENGINE}): cycle/official = {sim[DEFAULT_ENGINE]['ratio']:.3f}")
+    print(f"ratio cycle/official={d['ratio']:.3f} guidance_overhead={d['guidance_overhead']:.3f}")
     return 0
 
 

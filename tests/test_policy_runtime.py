@@ -4,6 +4,7 @@ official vision_encoder output, and the sampled trajectories match the official 
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import torch
 
 from odg.policy.nomad import build_nomad
@@ -52,13 +53,16 @@ def test_masked_goal_token_value_is_irrelevant():
     assert not torch.allclose(a, c)
 
 
-def test_runner_samples_equal_official_explore_step():
+@pytest.mark.parametrize("engine", ["fast", "exact", "eager"])
+def test_runner_samples_equal_official_explore_step(engine):
+    """Issue 5: our cycle gives the official explore.py trajectories for the same noise (to float
+    rounding: the official encoder batches the 4 frames), and repeats itself exactly."""
     model, frames = _model(), _frames(4)
-    runner = PolicyRunner(model)
+    runner = PolicyRunner(model, engine=engine)
     for f in frames:
         runner.observe(f)
     ours = runner.act(torch.Generator().manual_seed(5)).result.positions
     official = bench_step.official_explore_step(model, runner.sampler, frames, torch.Generator().manual_seed(5))
-    assert torch.allclose(ours, official, atol=1e-4)
+    assert torch.allclose(ours, official, atol=1e-5, rtol=1e-5), float((ours - official).abs().max())
     again = runner.act(torch.Generator().manual_seed(5)).result.positions
     assert torch.equal(ours, again)

@@ -10,3 +10,4 @@ weight: 0.05
 step_size: 1.0
 guide_steps: 3
 eps: 1.0e-3
+autograd: false   # true: autograd instead of the closed-form gradient (bit-exact replays of older runs with policy.engine=exact)

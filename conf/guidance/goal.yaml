@@ -4,3 +4,4 @@ _target_: odg.guidance.goal.GoalGuidance
 weight: 0.05
 step_size: 1.0
 guide_steps: 3
+autograd: false   # true: autograd instead of the closed-form gradient (bit-exact replays of older runs with policy.engine=exact)

@@ -15,8 +15,8 @@ from odg.guidance.base import CostGuidance, GuidanceTarget
 
 
 class DirectionGuidance(CostGuidance):
-    def __init__(self, weight: float = 0.05, step_size: float = 1.0, guide_steps: int = 3, eps: float = 1e-3):
-        super().__init__(step_size=step_size, guide_steps=guide_steps)
+    def __init__(self, weight: float = 0.05, step_size: float = 1.0, guide_steps: int = 3, eps: float = 1e-3, autograd: bool = False):
+        super().__init__(step_size=step_size, guide_steps=guide_steps, autograd=autograd)
         self.weight = float(weight)
         self.eps = float(eps)
 
@@ -24,3 +24,14 @@ class DirectionGuidance(CostGuidance):
         d = torch.as_tensor(target.direction, dtype=deltas_m.dtype)
         cos = (deltas_m @ d) / (deltas_m.norm(dim=-1) + self.eps)
         return -self.weight * cos.sum()
+
+    def cost_grad(self, positions_m, deltas_m, target):
+        """dF/ddelta_i = -w [d / (n+eps) - (delta.d) delta / (n (n+eps)^2)], n = ||delta_i||
+        (0 for the second term at n = 0, as autograd's norm subgradient)."""
+        d = torch.as_tensor(target.direction, dtype=deltas_m.dtype)
+        n = deltas_m.norm(dim=-1, keepdim=True)
+        den = n + self.eps
+        dot = deltas_m @ d
+        unit = deltas_m / n.clamp_min(1e-30)
+        g = d / den - (dot.unsqueeze(-1) / den**2) * unit
+        return None, -self.weight * g

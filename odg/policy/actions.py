@@ -36,11 +36,17 @@ Array = Union[np.ndarray, torch.Tensor]
 A = TypeVar("A", np.ndarray, torch.Tensor)
 
 
+_TORCH_STATS: dict = {}  # (dtype, device) -> (min, max); built once: these run inside every guidance step
+
+
 def _stats(like: Array) -> tuple[Array, Array]:
     if isinstance(like, torch.Tensor):
         dt = like.dtype if like.is_floating_point() else torch.float32
-        return (torch.tensor(ACTION_MIN, dtype=dt, device=like.device),
-                torch.tensor(ACTION_MAX, dtype=dt, device=like.device))
+        key = (dt, like.device)
+        if key not in _TORCH_STATS:
+            _TORCH_STATS[key] = (torch.tensor(ACTION_MIN, dtype=dt, device=like.device),
+                                 torch.tensor(ACTION_MAX, dtype=dt, device=like.device))
+        return _TORCH_STATS[key]
     return np.asarray(ACTION_MIN, dtype=np.float64), np.asarray(ACTION_MAX, dtype=np.float64)
 
 

@@ -1,0 +1,146 @@
+"""Whole-protocol wall time: the paper's 72 episodes with the joblib launcher at 1 and 2 workers.
+
+    python benchmarks/bench_protocol.py [--workers 1,2] [--no-scaling] [--out benchmarks/out/protocol]
+                                        [--reference docs/results/results.csv] [-- extra run.py overrides]
+
+Each worker count runs ``python run.py -m +sweep=paper hydra/launcher=joblib
+hydra.launcher.n_jobs=N`` into a fresh sweep dir (exactly what a user runs, trajectory plots
+included) and reports wall time, episodes per minute and parallel efficiency
+``T(1) / (N * T(N))``. The results of every run are compared with ``--reference`` (the paper
+protocol's ``results.csv`` from before this work): per metric column, how many of the 72
+episodes are identical and the largest difference.
+
+Then, unless ``--no-scaling``, how the cost of one episode grows with the policy's number of
+samples (1, 8, 32) and the onboard camera resolution (96x96, 160x120, 320x240): the same
+60-step odg_full episode on randobs in-process, with the median per-stage latency of its
+control cycles, so a user can see which stage scales with what.
+
+Last line, for scripts: ``protocol_wall_s=<s> workers=<N> efficiency=<e>`` (the largest N).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+METRICS = ["success", "closeness_m", "collided", "collisions", "spl", "path_length_m", "steps"]
+
+
+def run_protocol(workers: int, out: Path, extra: list[str]) -> float:
+    sweep = out / f"workers{workers}"
+    if sweep.exists():
+        shutil.rmtree(sweep)  # fresh: a resumed sweep would skip every episode
+    cmd = [sys.executable, "run.py", "-m", "+sweep=paper", "hydra/launcher=joblib",
+           f"hydra.launcher.n_jobs={workers}", f"hydra.sweep.dir={sweep}", *extra]
+    env = dict(os.environ, WANDB_MODE="disabled")
+    print(f"\n$ {' '.join(cmd[1:])}", flush=True)
+    t = time.perf_counter()
+    proc = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
+    wall = time.perf_counter() - t
+    if proc.returncode != 0:
+        sys.stderr.write(proc.stdout[-3000:] + proc.stderr[-3000:])
+        raise SystemExit(f"protocol run with {workers} worker(s) failed (exit {proc.returncode})")
+    n = sum(1 for line in proc.stdout.splitlines() if line.startswith("[episode]"))
+    print(f"  {n} episodes in {wall:.1f} s ({n / wall * 60:.1f} episodes/min)", flush=True)
+    return wall
+
+
+def compare(results_csv: Path, reference: Path) -> None:
+    import numpy as np
+    import pandas as pd
+
+    if not reference.exists():
+        print(f"  (no reference {reference}: comparison skipped)")
+        return
+    key = ["method", "env", "path", "seed"]
+    new = pd.read_csv(results_csv).set_index(key).sort_index()
+    ref = pd.read_csv(reference).set_index(key).sort_index()
+    common = new.index.intersection(ref.index)
+    print(f"  vs {reference.relative_to(ROOT) if reference.is_relative_to(ROOT) else reference}: "
+          f"{len(common)} common episodes")
+    for col in METRICS:
+        a, b = new.loc[common, col], ref.loc[common, col]
+        same = int((a == b).sum())
+        diff = np.abs(a.astype(float) - b.astype(float)).max()
+        print(f"    {col:14s} identical in {same:3d}/{len(common)}   max |diff| {diff:.4g}")
+    by = lambda d: d.groupby(level=[0, 1])[["success", "closeness_m", "collided", "spl"]].mean()  # noqa: E731
+    delta = (by(new.loc[common]) - by(ref.loc[common])).abs().max()
+    print("    table cells (mean per method x env), largest change: "
+          + ", ".join(f"{k} {v:.3f}" for k, v in delta.items()))
+
+
+def scaling() -> None:
+    """Per-episode cost against num_samples and onboard resolution (in-process, 60 steps)."""
+    import numpy as np
+    from hydra import compose, initialize_config_dir
+
+    from odg.config import CONF_DIR, build_parts, load_policy
+    from odg.eval.episode import prepare_scene, run_episode
+
+    base = ["method=odg_full", "env=randobs", "path=1", "episode.time_budget_s=15", "episode.stop_radius=0.0"]
+    cases = [("num_samples", f"policy.num_samples={k}", k) for k in (1, 8, 32)]
+    cases += [("resolution", f"camera.width={w},camera.height={h}", f"{w}x{h}") for w, h in ((96, 96), (160, 120), (320, 240))]
+    print("\n[scaling: one 60-step odg_full episode on randobs, median ms per control cycle]")
+    print(f"  {'knob':12s} {'value':>8s} {'episode_s':>9s} {'render':>7s} {'bev+sel':>7s} {'encode':>7s} {'sample':>7s} "
+          f"{'physics':>7s} {'cycle':>7s}")
+    for knob, override, value in cases:
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+            cfg = compose(config_name="config", overrides=base + override.split(","))
+        parts = build_parts(cfg)
+        policy = load_policy(cfg, parts.robot, parts.settings.rate_hz)
+        scene = prepare_scene(parts.layout, 1, planner=parts.planner, segmenter=parts.segmenter, mapper=parts.mapper,
+                              robot=parts.robot, camera=parts.camera, physics_hz=parts.settings.physics_hz)
+        try:
+            t = time.perf_counter()
+            res = run_episode(scene, policy, parts.guidance, parts.selector, parts.settings, seed=0, bev=parts.bev)
+            wall = time.perf_counter() - t
+        finally:
+            scene.world.close()
+        s = res.stage_ms
+        print(f"  {knob:12s} {str(value):>8s} {wall:9.2f} {s['render']:7.2f} {s['bev_select']:7.2f} {s['encode']:7.2f} "
+              f"{s['sample']:7.2f} {s['physics']:7.2f} {s['cycle']:7.2f}   ({res.steps} steps)", flush=True)
+        assert np.isfinite(wall)
+
+
+def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    extra = []
+    if "--" in argv:
+        i = argv.index("--")
+        argv, extra = argv[:i], argv[i + 1:]
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--workers", default="1,2")
+    ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "out" / "protocol")
+    ap.add_argument("--reference", type=Path, default=ROOT / "docs" / "results" / "results.csv")
+    ap.add_argument("--no-scaling", action="store_true")
+    a = ap.parse_args(argv)
+    workers = sorted({int(w) for w in a.workers.split(",")})
+    a.out.mkdir(parents=True, exist_ok=True)
+    print(f"paper protocol (72 episodes), {os.cpu_count()} CPUs, workers {workers}, extra overrides {extra or 'none'}")
+    walls = {}
+    for n in workers:
+        walls[n] = run_protocol(n, a.out, extra)
+        compare(a.out / f"workers{n}" / "results.csv", a.reference.resolve())
+    n_max = max(workers)
+    t1 = walls.get(1)
+    print("\n  workers  wall_s  episodes/min  efficiency")
+    for n in workers:
+        eff = t1 / (n * walls[n]) if t1 else float("nan")
+        print(f"  {n:7d} {walls[n]:7.1f} {72 / walls[n] * 60:13.1f} {eff:11.2f}")
+    if not a.no_scaling:
+        scaling()
+    eff = t1 / (n_max * walls[n_max]) if t1 else float("nan")
+    print(f"protocol_wall_s={walls[n_max]:.1f} workers={n_max} efficiency={eff:.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

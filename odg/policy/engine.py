@@ -1,0 +1,160 @@
+"""Inference engines for a NoMaD at deployment: how the two hot networks are executed.
+
+``make_engine(model, name, ...)`` returns a :class:`NoMaDEngine` with the official call
+convention (``engine("noise_pred_net", sample=..., timestep=..., global_cond=...)``) plus
+``encode_frame``; everything else is delegated to the eager model. Engines (``policy.engine``):
+
+* ``fast`` (default): the U-Net as a few GEMMs (:mod:`odg.policy.fast_unet`) and the frame
+  encoder traced in the channels-last layout; equal to the eager model to float rounding
+  (~1e-6 on the predicted noise, asserted in ``tests/test_policy_engine.py``);
+* ``exact``: both networks traced with TorchScript and frozen: the same aten kernels in the
+  same order as eager, minus the Python dispatch that dominates these small tensors, so the
+  outputs are bit-identical (``torch.equal`` in ``tests/test_policy_engine.py``);
+* ``eager``: the modules as they are (the reference).
+
+Measured and left alone (figures in ``benchmarks/README.md``): ``torch.jit.optimize_for_inference``
+(conv/add fusion; not bit-exact, no faster here) and trimming kernel taps that only meet zero
+padding (bit-exact, but NoMaD's 3-tap kernels at its 2-step deepest level use every tap).
+"""
+
+from __future__ import annotations
+
+import copy
+import warnings
+import torch
+from torch import nn
+
+__all__ = ["ENGINES", "TracedNoiseNet", "TracedFrameEncoder", "NoMaDEngine", "make_engine"]
+
+ENGINES = ("fast", "exact", "eager")
+
+
+class _ExplicitSwish(nn.Module):
+    """``x * sigmoid(x)``, the op sequence of efficientnet_pytorch's memory-efficient Swish (a
+    custom autograd Function, which TorchScript cannot trace); its ``set_swish(False)`` would
+    switch to ``nn.SiLU``, a fused kernel whose last bits differ."""
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return x * torch.sigmoid(x)
+
+
+def _explicit_swish(net: nn.Module) -> nn.Module:
+    for m in net.modules():
+        if hasattr(m, "_swish"):
+            m._swish = _ExplicitSwish()
+    return net
+
+
+class _UnetCall(nn.Module):
+    def __init__(self, unet: nn.Module) -> None:
+        super().__init__()
+        self.unet = unet
+
+    def forward(self, sample: torch.Tensor, timestep: torch.Tensor, global_cond: torch.Tensor) -> torch.Tensor:
+        return self.unet(sample, timestep, global_cond=global_cond)
+
+
+def _trace(module: nn.Module, example: tuple) -> torch.jit.ScriptModule:
+    with torch.no_grad(), warnings.catch_warnings():
+        warnings.simplefilter("ignore", torch.jit.TracerWarning)
+        traced = torch.jit.trace(module.eval(), example, check_trace=False)
+    return torch.jit.freeze(traced)
+
+
+class TracedNoiseNet:
+    """``ConditionalUnet1D`` specialised to one (samples, horizon, action_dim, cond_dim) shape.
+
+    Call as ``net(sample, timestep, global_cond)``; other shapes and grad-enabled calls go to
+    the eager module.
+    """
+
+    def __init__(self, unet: nn.Module, num_samples: int, horizon: int, action_dim: int, cond_dim: int) -> None:
+        self.eager = unet
+        p = next(unet.parameters())
+        ex = (torch.zeros(num_samples, horizon, action_dim, dtype=p.dtype, device=p.device),
+              torch.tensor(0, dtype=torch.long, device=p.device),
+              torch.zeros(num_samples, cond_dim, dtype=p.dtype, device=p.device))
+        self.shape = tuple(ex[0].shape)
+        self.cond_shape = tuple(ex[2].shape)
+        self.traced = _trace(_UnetCall(copy.deepcopy(unet)), ex)
+
+    def __call__(self, sample: torch.Tensor, timestep, global_cond: torch.Tensor) -> torch.Tensor:
+        if (tuple(sample.shape) == self.shape and tuple(global_cond.shape) == self.cond_shape
+                and not torch.is_grad_enabled() and torch.is_tensor(timestep) and timestep.ndim == 0):
+            return self.traced(sample, timestep.long(), global_cond)
+        return self.eager(sample, timestep, global_cond=global_cond)
+
+
+class _EncodeFrames(nn.Module):
+    def __init__(self, vision_encoder: nn.Module) -> None:
+        super().__init__()
+        self.ve = vision_encoder
+
+    def forward(self, frames: torch.Tensor) -> torch.Tensor:
+        return self.ve.encode_obs_frames(frames)
+
+
+class TracedFrameEncoder:
+    """``vision_encoder.encode_obs_frames`` traced for one frame (1, 3, H, W).
+
+    ``channels_last=True`` stores the convolution weights and activations NHWC, the layout
+    oneDNN's kernels prefer (~15 % faster here, equal to float rounding, not bit-exact).
+    """
+
+    def __init__(self, vision_encoder: nn.Module, image_size: int, channels_last: bool = False) -> None:
+        self.eager = vision_encoder
+        ve = _explicit_swish(copy.deepcopy(vision_encoder))
+        self.memory_format = torch.channels_last if channels_last else torch.contiguous_format
+        ve = ve.to(memory_format=self.memory_format)
+        p = next(ve.parameters())
+        ex = torch.zeros(1, 3, image_size, image_size, dtype=p.dtype, device=p.device)
+        ex = ex.contiguous(memory_format=self.memory_format)
+        self.shape = tuple(ex.shape)
+        self.traced = _trace(_EncodeFrames(ve), (ex,))
+
+    def __call__(self, frames: torch.Tensor) -> torch.Tensor:
+        if tuple(frames.shape) == self.shape and not torch.is_grad_enabled():
+            return self.traced(frames.contiguous(memory_format=self.memory_format))
+        return self.eager.encode_obs_frames(frames)
+
+
+class NoMaDEngine:
+    """A NoMaD with the official call convention whose hot paths may run accelerated."""
+
+    def __init__(self, model: nn.Module, noise_net=None, frame_encoder=None) -> None:
+        self.model = model
+        self.vision_encoder = model.vision_encoder
+        self.noise_net = noise_net
+        self.frame_encoder = frame_encoder
+
+    def __call__(self, func_name: str, **kwargs):
+        if func_name == "noise_pred_net" and self.noise_net is not None:
+            return self.noise_net(kwargs["sample"], kwargs["timestep"], kwargs["global_cond"])
+        return self.model(func_name, **kwargs)
+
+    def encode_frame(self, frames: torch.Tensor) -> torch.Tensor:
+        """Per-frame observation tokens (N, 3, H, W) -> (N, D)."""
+        if self.frame_encoder is not None:
+            return self.frame_encoder(frames)
+        return self.vision_encoder.encode_obs_frames(frames)
+
+
+def make_engine(model: nn.Module, name: str = "fast", num_samples: int = 8, horizon: int = 8,
+                action_dim: int = 2, image_size: int = 96) -> NoMaDEngine:
+    """Build engine ``name`` (one of :data:`ENGINES`) for an eval-mode NoMaD."""
+    if name not in ENGINES:
+        from odg.errors import OdgError
+
+        raise OdgError(f"policy.engine={name!r}: choose one of {', '.join(ENGINES)}")
+    model = model.eval()
+    if name == "eager":
+        return NoMaDEngine(model)
+    ve = model.vision_encoder
+    encoder = TracedFrameEncoder(ve, image_size, channels_last=(name == "fast"))
+    if name == "exact":
+        unet = TracedNoiseNet(model.noise_pred_net, num_samples, horizon, action_dim, ve.obs_encoding_size)
+    else:
+        from odg.policy.fast_unet import GemmUnet1D
+
+        unet = GemmUnet1D(model.noise_pred_net, num_samples=num_samples, horizon=horizon)
+    return NoMaDEngine(model, unet, encoder)
