@@ -55,7 +55,7 @@ def run(cfg: DictConfig, out_dir: Path) -> dict:
                           physics_hz=parts.settings.physics_hz)
     try:
         result = run_episode(scene, policy, parts.guidance, parts.selector, parts.settings, seed=int(cfg.seed),
-                             bev=parts.bev)
+                             bev=parts.bev, replanner=parts.replanner)
     finally:
         scene.world.close()
     rec = build_record(cfg, h, scene, result, wall_total_s=time.perf_counter() - t0)

@@ -4,6 +4,7 @@ defaults:
   - env: noobs
   - guidance: none            # set by the method
   - selector: none            # set by the method
+  - replanner: none           # set by the method: none = plan once (the paper), onboard = replan
   - method: odg_full
   - policy: nomad_sim
   - robot: turtlebot4

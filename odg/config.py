@@ -42,6 +42,9 @@ register_resolvers()
 
 # keys that do not change an episode's result (excluded from its hash)
 _NON_RESULT_KEYS = ("hydra", "logger", "resume", "plot", "sweep_name")
+# groups added after records existed, whose default option changes nothing: left out of the hash
+# when at that option, so adding the group does not invalidate finished episodes
+_NEUTRAL_DEFAULTS = {"replanner": "odg.planning.replan.NoReplanner"}
 
 
 def config_hash(cfg: DictConfig) -> str:
@@ -49,6 +52,10 @@ def config_hash(cfg: DictConfig) -> str:
     node = OmegaConf.to_container(cfg, resolve=True)
     for k in _NON_RESULT_KEYS:
         node.pop(k, None)
+    for k, target in _NEUTRAL_DEFAULTS.items():
+        if k in node and (node[k] is None or (isinstance(node[k], dict) and node[k].get("_target_") == target
+                                              and len(node[k]) == 1)):
+            node.pop(k)
     blob = json.dumps(node, sort_keys=True, default=str)
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
@@ -65,6 +72,7 @@ class Parts:
     robot: Any
     camera: Any
     settings: Any
+    replanner: Any = None  # None: plan once (the paper)
 
 
 def instantiate_part(node: DictConfig, group: str) -> Any:
@@ -103,6 +111,7 @@ def build_parts(cfg: DictConfig) -> Parts:
         robot=instantiate_part(cfg.robot, "robot"),
         camera=instantiate_part(cfg.camera, "camera"),
         settings=settings,
+        replanner=None if cfg.get("replanner") is None else instantiate_part(cfg.replanner, "replanner"),
     )
 
 
@@ -118,4 +127,5 @@ def load_policy(cfg: DictConfig, robot, rate_hz: float):
         raise CheckpointError(f"policy={pc.name}: set policy.checkpoint=/path/to/nomad.pth")
     model = load_nomad(path)
     return PolicyRunner(model, num_samples=int(pc.num_samples), num_diffusion_iters=int(pc.num_diffusion_iters),
-                        max_v=robot.max_v, rate_hz=rate_hz, threads=pc.get("threads"))
+                        max_v=robot.max_v, rate_hz=rate_hz, threads=pc.get("threads"),
+                        engine=str(pc.get("engine", "fast")))

@@ -1,11 +1,19 @@
-"""Paper Tables 1 and 2 from a sweep directory.
+"""Paper Tables 1 and 2 from a sweep directory (and tables with confidence intervals).
 
     python runners/tables.py multirun/paper [--out DIR]
+    python runners/tables.py multirun/procgen --ci     # force the CI tables (--no-ci: never)
 
 (Re)writes ``<sweep_dir>/results.csv`` from the complete ``episode.json`` records below the sweep
 dir, then writes ``table_<env>.md`` / ``table_<env>.tex`` per env (``noobs`` -> Table 1,
 ``randobs`` -> Table 2) and ``summary.txt`` into the sweep dir (or ``--out``), and prints the
-Markdown tables and the summary.
+Markdown tables and the summary. Generated layouts (``procgen_0``, ``procgen_1``, ...) are pooled
+into one table per family (``table_procgen.*``).
+
+With ``--ci``, or by default when every (method, env, path) cell holds n >= 5 episodes, it also
+writes ``table_ci.md/.tex`` (per method ``mean [95 % bootstrap CI]`` of SR, Clo., CR, SPL over
+all episodes, and per env when there are several) and ``table_paired.md/.tex`` (``odg_full``
+minus each other method over the same episodes: paired-bootstrap CI and Wilcoxon p); see
+``odg/eval/stats.py``.
 """
 
 from __future__ import annotations
@@ -18,35 +26,61 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from odg.cli import user_errors  # noqa: E402
 
+AUTO_CI_N = 5  # the CI tables are written by default from this many episodes per cell
+
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("sweep_dir", type=Path, help="multirun sweep directory holding episode dirs")
     ap.add_argument("--out", type=Path, default=None, help="output dir (default: the sweep dir)")
+    ap.add_argument("--ci", action=argparse.BooleanOptionalAction, default=None,
+                    help=f"write the confidence-interval and paired tables (default: when n >= {AUTO_CI_N} per cell)")
     ap.add_argument("--wandb", action="store_true",
                     help="also log results.csv as a wandb table (offline unless WANDB_MODE=online)")
     args = ap.parse_args(argv)
     with user_errors():
         from odg.eval.results import load_sweep_records, records_to_frame, write_results_csv
+        from odg.eval.stats import min_cell_count, with_families
         from odg.eval.tables import all_tables, summary_text
 
         sweep = args.sweep_dir
         records = load_sweep_records(sweep)
         csv = write_results_csv(sweep, records)
         df = records_to_frame(records)
+        pooled = with_families(df).drop(columns="layout")  # procgen_0..29 -> procgen; noobs stays
         out = args.out or sweep
         out.mkdir(parents=True, exist_ok=True)
-        for env, (md, tex) in all_tables(df).items():
+        for env, (md, tex) in all_tables(pooled).items():
             (out / f"table_{env}.md").write_text(md)
             (out / f"table_{env}.tex").write_text(tex)
             print(md)
-        summary = summary_text(df)
+        summary = summary_text(pooled)
         (out / "summary.txt").write_text(summary)
         print(summary, end="")
+        n_cell = min_cell_count(df)
+        if args.ci or (args.ci is None and n_cell >= AUTO_CI_N):
+            _write_ci_tables(records_to_frame(records, with_env_seed=True), out)
         print(f"[tables] {len(df)} episodes -> {csv}; tables and summary.txt in {out}")
         if args.wandb:
             _log_wandb(df, sweep)
     return 0
+
+
+def _write_ci_tables(df, out: Path) -> None:
+    """table_ci.md/.tex and table_paired.md/.tex (paired ones only with odg_full present)."""
+    from odg.eval.tables_ci import ci_latex, ci_markdown, paired_latex, paired_markdown
+
+    md = ci_markdown(df)
+    (out / "table_ci.md").write_text(md)
+    (out / "table_ci.tex").write_text(ci_latex(df))
+    print(md)
+    pmd = paired_markdown(df)
+    if pmd:
+        (out / "table_paired.md").write_text(pmd)
+        (out / "table_paired.tex").write_text(paired_latex(df))
+        print(pmd)
+    else:
+        print("[tables] no odg_full episodes: no paired comparison")
 
 
 def _log_wandb(df, sweep: Path) -> None:

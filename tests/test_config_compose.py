@@ -13,7 +13,7 @@ from odg.config import build_parts
 
 ROOT = Path(__file__).resolve().parents[1]
 CONF = ROOT / "conf"
-GROUPS = ("env", "method", "guidance", "selector", "policy", "robot", "camera", "mapper", "planner",
+GROUPS = ("env", "method", "guidance", "selector", "replanner", "policy", "robot", "camera", "mapper", "planner",
           "segmenter", "logger", "episode")
 
 METHODS = {
@@ -22,6 +22,8 @@ METHODS = {
     "odg_noca": ("odg.guidance.direction.DirectionGuidance", "odg.selection.passthrough.PassThroughSelector"),
     "odg_full": ("odg.guidance.direction.DirectionGuidance",
                  "odg.selection.traversability.TraversabilitySelector"),
+    "odg_replan": ("odg.guidance.direction.DirectionGuidance",  # odg_full + replanning (beyond the paper)
+                   "odg.selection.traversability.TraversabilitySelector"),
 }
 
 
@@ -49,8 +51,8 @@ def test_option_composes(group, option):
     assert group in cfg
     if group == "method":
         assert cfg.method.name == option
-    elif group == "env":
-        assert cfg.env.name == option
+    elif group == "env":  # a generated env names its layout by seed (procgen -> procgen_0)
+        assert cfg.env.name == option or cfg.env.name.startswith(option + "_")
     elif group == "policy":
         assert cfg.policy.name == option
     # every interpolation resolves (a deliberately missing checkpoint is filled in first)

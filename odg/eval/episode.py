@@ -4,7 +4,9 @@
 obstacle exists), maps, plans every path of the layout, places the post-map obstacles on the
 planned routes and computes the true shortest path ℓ. :func:`run_episode` drives the robot until
 it is within ``stop_radius`` of the goal (by its own odometry) or the time budget runs out; the
-same rule holds for every method. Everything between is a plain call on arrays.
+same rule holds for every method. Everything between is a plain call on arrays. A replanner
+(``odg.planning.replan``, beyond the paper) may replace the path during the loop; the default
+:class:`~odg.planning.replan.NoReplanner` is never called, so the paper's loop is unchanged.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from odg.mapping.bev import traversability_bev
 from odg.mapping.grid import OCCUPIED, UNKNOWN, OccupancyGrid
 from odg.mapping.overhead import overhead_occupancy
 from odg.planning.global_planner import inflated_costmap, plan_path, shortest_path_length
+from odg.planning.replan import NoReplanner, ReplanEvent
 from odg.planning.segment import Segmentation, segment_path
 from odg.planning.waypoints import ActiveWaypointTracker, body_direction
 from odg.policy.runtime import PolicyRunner
@@ -85,6 +88,8 @@ class Scene:
     true_grid: OccupancyGrid
     shortest_path_m: float
     timings: dict = field(default_factory=dict)
+    planner: Callable = plan_path  # what made ``planned`` / ``segmentation`` (a replanner reuses them)
+    segmenter: Callable = segment_path
 
     @property
     def start(self) -> np.ndarray:
@@ -160,7 +165,8 @@ def prepare_scene(
         except PlanningError as e:
             raise PlanningError(f"{layout.source}: path {path_index} on the true scene: {e}") from None
         tm["scene_s"] = time.perf_counter() - t0
-        return Scene(layout, path_index, world, frames, grid, planned, seg, post, free, tg, ell, tm)
+        return Scene(layout, path_index, world, frames, grid, planned, seg, post, free, tg, ell, tm,
+                     planner=planner, segmenter=segmenter)
     except BaseException:
         world.close()
         raise
@@ -179,6 +185,13 @@ class EpisodeResult:
     selector_fallbacks: int
     stage_ms: dict  # median per-stage latency over the control cycles
     log: dict  # per-step diagnostics (desired and selected directions, chosen waypoints)
+    replans: list[ReplanEvent] = field(default_factory=list)  # every replanning attempt, in order
+    onboard_obstacles_xy: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # marked by the replanner
+
+    @property
+    def num_replans(self) -> int:
+        """Successful replans (the path was replaced)."""
+        return sum(1 for e in self.replans if e.ok)
 
 
 def choose_sample(positions_m: np.ndarray, direction: np.ndarray, rule: str, waypoint_index: int) -> int:
@@ -199,8 +212,10 @@ def run_episode(
     settings: EpisodeSettings = EpisodeSettings(),
     seed: int = 0,
     bev: Callable = traversability_bev,
+    replanner=None,
 ) -> EpisodeResult:
-    """The 4 Hz control loop of DESIGN §1 on a prepared scene."""
+    """The 4 Hz control loop of DESIGN §1 on a prepared scene. ``replanner`` (default
+    :class:`~odg.planning.replan.NoReplanner`: plan once, as the paper) may replace the path."""
     world = scene.world
     robot = world.robot_spec
     dt = 1.0 / settings.rate_hz
@@ -214,7 +229,11 @@ def run_episode(
     tracker = ActiveWaypointTracker(scene.segmentation.points, scene.segmentation.breakpoints)
     gen = torch.Generator().manual_seed(int(seed))
     policy.reset()
+    replanner = NoReplanner() if replanner is None else replanner
+    replanner.reset(scene.grid, scene.segmentation, goal, scene.planner, scene.segmenter)
+    replanning = bool(getattr(replanner, "active", True))  # NoReplanner: not called at all
     needs_bev = getattr(selector, "needs_bev", True)  # a pass-through selector needs no BEV
+    make_bev = needs_bev or (replanning and getattr(replanner, "needs_bev", True))
     guided = guidance.active
 
     traj, odom = [world.true_pose()], [odo.pose.copy()]
@@ -233,13 +252,23 @@ def run_episode(
         t1 = time.perf_counter()
         stage["render"].append(t1 - t)
         direction = d_hat
-        if needs_bev:
+        grid, fallback = None, False
+        if make_bev:
             grid = bev(frame.depth.depth, frame.depth.intrinsics, frame.depth.calibration, robot_radius=robot.radius)
+        if needs_bev:
             sel = selector.select(grid, d_hat)
             direction = sel.direction
+            fallback = bool(sel.fallback)
             fallbacks += int(sel.fallback)
         t2 = time.perf_counter()
         stage["bev_select"].append(t2 - t1)
+        if replanning:  # the new path is followed from the next cycle on
+            new = replanner.observe(pose, grid, fallback, (steps - 1) * dt)
+            if new is not None:
+                tracker = ActiveWaypointTracker(new.points, new.breakpoints)
+            t2b = time.perf_counter()
+            stage["replan"].append(t2b - t2)
+            t2 = t2b
         policy.observe(frame.rgb)
         t3 = time.perf_counter()
         stage["encode"].append(t3 - t2)
@@ -275,5 +304,8 @@ def run_episode(
     traj_a, odom_a = np.asarray(traj), np.asarray(odom)
     metrics = compute_metrics(traj_a[:, :2], goal, collisions, scene.shortest_path_m, settings.success_radius)
     stage_ms = {k: float(np.median(v) * 1e3) for k, v in stage.items()}
-    stage_ms["cycle"] = float(sum(stage_ms[k] for k in ("render", "bev_select", "encode", "sample", "control")))
-    return EpisodeResult(metrics, traj_a, odom_a, steps, steps * dt, wall, budget, stopped, fallbacks, stage_ms, dict(log))
+    stage_ms["cycle"] = float(sum(stage_ms.get(k, 0.0) for k in ("render", "bev_select", "replan", "encode", "sample",
+                                                                  "control")))
+    return EpisodeResult(metrics, traj_a, odom_a, steps, steps * dt, wall, budget, stopped, fallbacks, stage_ms,
+                         dict(log), replans=list(replanner.events),
+                         onboard_obstacles_xy=replanner.onboard_obstacles_xy())

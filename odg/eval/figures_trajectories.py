@@ -6,7 +6,9 @@ no pyplot state or interactive backend is involved (``fig.savefig(path)`` works 
 Records are the ``episode.json`` dicts (see :func:`odg.eval.results.collect_records`); used keys:
 ``method, env, path, seed, trajectory [[x, y, yaw], ...], planned_path [[x, y], ...],
 breakpoints [int, ...], start [x, y, yaw], goal [x, y], post_map_obstacles [[[x, y], ...], ...],
-success, closeness_m, path_length_m, collisions, spl``. Missing geometry is simply not drawn.
+success, closeness_m, path_length_m, collisions, spl`` and, for a replanning method,
+``replan_events [{ok, planned_path, ...}, ...], onboard_obstacles [[x, y], ...]``. Missing
+geometry is simply not drawn.
 """
 
 from __future__ import annotations
@@ -29,10 +31,13 @@ METHOD_COLORS: dict[str, str] = {
     "navidiffusor": "#1f77b4",
     "odg_noca": "#ff7f0e",
     "odg_full": "#d62728",
+    "odg_replan": "#1a237e",  # navy: the full method's extension
 }
 _EXTRA_COLORS = ("#9467bd", "#8c564b", "#17becf", "#bcbd22", "#7f7f7f")
 OBSTACLE_COLOR = "#6a3d9a"  # purple: distinct from the method colours and the grid greys
 PLANNED_COLOR = "#2ca02c"
+REPLANNED_COLOR = "#17becf"  # cyan: replanned paths (beyond the paper)
+ONBOARD_COLOR = "#ff7f0e"  # orange: obstacle cells the replanner wrote into the map
 GOAL_COLOR = "#00a000"
 ENV_TITLE = {"noobs": "Env-NoObs", "randobs": "Env-RandObs"}
 # grid value + 1 -> colour: unknown (-1) grey, free (0) white, occupied (1) black
@@ -111,6 +116,20 @@ def draw_plan(ax, record) -> None:
     if goal is not None and len(goal) >= 2:
         ax.plot(goal[0], goal[1], ls="none", marker="*", ms=16, mfc=GOAL_COLOR, mec="black",
                 mew=0.8, zorder=10, label="goal B")
+
+
+def draw_replans(ax, record) -> None:
+    """Obstacle cells marked onboard (small orange squares) and every replanned path (dotted
+    cyan, its start a small circle) of one replanning episode; nothing for other records."""
+    marks = _xy(record.get("onboard_obstacles"))
+    if len(marks):
+        ax.plot(marks[:, 0], marks[:, 1], ls="none", marker="s", ms=1.5, color=ONBOARD_COLOR, alpha=0.8,
+                zorder=2, label="marked onboard")
+    paths = [_xy(e.get("planned_path")) for e in record.get("replan_events") or [] if e.get("ok")]
+    for i, p in enumerate(q for q in paths if len(q)):
+        ax.plot(p[:, 0], p[:, 1], ls=":", lw=1.4, color=REPLANNED_COLOR, zorder=3,
+                label=f"replanned path (x{len(paths)})" if i == 0 else None)
+        ax.plot(p[0, 0], p[0, 1], ls="none", marker="o", ms=3.5, mfc="white", mec=REPLANNED_COLOR, zorder=4)
 
 
 def _fmt(v, dec: int) -> str:
@@ -219,13 +238,14 @@ def plot_episode(record, grid) -> Figure:
     draw_grid(ax, grid)
     draw_obstacles(ax, [record])
     draw_plan(ax, record)
+    draw_replans(ax, record)
     draw_run(ax, record, color, annotate=True)
     _limits(ax, grid, [record])
     ax.set_title(
         f"{m} | {record.get('env', '?')} | path {record.get('path', '?')} | seed {record.get('seed', '?')}\n"
         f"success={bool(record.get('success'))}  d={_fmt(record.get('closeness_m'), 3)} m  "
         f"L={_fmt(record.get('path_length_m'), 2)} m  collisions={record.get('collisions', '?')}  "
-        f"SPL={_fmt(record.get('spl'), 3)}",
+        f"SPL={_fmt(record.get('spl'), 3)}" + (f"  replans={record['replans']}" if record.get("replans") else ""),
         fontsize=8)
     h, _ = ax.get_legend_handles_labels()
     h = [Line2D([], [], color=color, lw=2, label=METHOD_TEXT.get(m, m))] + h

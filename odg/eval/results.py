@@ -15,13 +15,14 @@ from pathlib import Path
 import pandas as pd
 
 #: Method keys in the paper's row order (Tables 1 and 2).
-METHOD_ORDER: tuple[str, ...] = ("nomad", "navidiffusor", "odg_noca", "odg_full")
+METHOD_ORDER: tuple[str, ...] = ("nomad", "navidiffusor", "odg_noca", "odg_full", "odg_replan")
 #: Paper row names (LaTeX) of the known methods.
 METHOD_LATEX: dict[str, str] = {
     "nomad": "NoMaD (exploration)",
     "navidiffusor": "NaviDiffusor (goal guid.)",
     "odg_noca": r"ODG-NoMaD w/o coll.\ avoid.",
     "odg_full": "ODG-NoMaD (full)",
+    "odg_replan": "ODG-NoMaD + replanning",
 }
 #: Plain-text row names (Markdown, plots).
 METHOD_TEXT: dict[str, str] = {k: v.replace(r"\ ", " ") for k, v in METHOD_LATEX.items()}
@@ -30,13 +31,13 @@ ENV_ORDER: tuple[str, ...] = ("noobs", "randobs")
 
 COLUMNS: tuple[str, ...] = (
     "method", "env", "path", "seed", "success", "closeness_m", "collided", "collisions", "spl",
-    "path_length_m", "shortest_path_m", "steps", "sim_time_s", "wall_time_s",
+    "path_length_m", "shortest_path_m", "steps", "sim_time_s", "wall_time_s", "replans",
 )
 _DTYPES = {
     "method": str, "env": str, "path": "Int64", "seed": "Int64", "success": bool,
     "closeness_m": float, "collided": bool, "collisions": "Int64", "spl": float,
     "path_length_m": float, "shortest_path_m": float, "steps": "Int64", "sim_time_s": float,
-    "wall_time_s": float,
+    "wall_time_s": float, "replans": "Int64",
 }
 
 
@@ -90,11 +91,21 @@ def sort_frame(df: pd.DataFrame) -> pd.DataFrame:
     return df.loc[key.sort_values(["e", "m", "p", "s"], kind="stable").index].reset_index(drop=True)
 
 
-def records_to_frame(records: list[dict]) -> pd.DataFrame:
+def env_seed_of(record: dict):
+    """``config.env.seed`` of an episode record (a generated env's layout seed), or None."""
+    env = (record.get("config") or {}).get("env") if isinstance(record.get("config"), dict) else None
+    seed = env.get("seed") if isinstance(env, dict) else None
+    return seed if isinstance(seed, int) and not isinstance(seed, bool) else None
+
+
+def records_to_frame(records: list[dict], with_env_seed: bool = False) -> pd.DataFrame:
     """One row per episode with the scalar columns :data:`COLUMNS` (missing values NaN/NA),
-    sorted as :func:`sort_frame`."""
+    sorted as :func:`sort_frame`; ``with_env_seed`` adds ``env_seed`` (:func:`env_seed_of`, NA
+    for hand-made envs), the key that pairs episodes of generated layouts across methods."""
     rows = [{c: r.get(c) for c in COLUMNS} for r in records]
     df = pd.DataFrame(rows, columns=list(COLUMNS))
+    if with_env_seed:
+        df["env_seed"] = pd.array([env_seed_of(r) for r in records], dtype="Int64")
     for c, t in _DTYPES.items():
         if t is bool:
             df[c] = df[c].fillna(False).astype(bool)

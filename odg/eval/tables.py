@@ -22,7 +22,7 @@ METRICS: tuple[tuple[str, str, int, bool], ...] = (
     ("CR", "collided", 2, False),
     ("SPL", "spl", 3, True),
 )
-ENV_TITLE = {"noobs": "Env-NoObs", "randobs": "Env-RandObs"}
+ENV_TITLE = {"noobs": "Env-NoObs", "randobs": "Env-RandObs", "procgen": "Env-ProcGen"}
 ENV_LABEL_PREFIX = "tab:env_"
 PAPER_CLOSENESS_RATIO = "~7x"
 

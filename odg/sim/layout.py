@@ -318,10 +318,56 @@ def env_source_file(name: str) -> str:
     return f"env={name}"
 
 
+#: fields a generated env (one with ``generator``) must not carry: the generator makes them
+_GENERATED_FIELDS = ("room", "furniture", "paths", "post_map_obstacles", "overhead_camera", "overhead_cameras")
+
+
+def generated_layout(gen: Any, name: Any, source: str) -> Layout:
+    """Call an env node's ``generator: {_target_: module.function, **kwargs}`` and check that it
+    returns a :class:`Layout`; the layout takes the env's ``name``. One-line :class:`LayoutError`
+    for a bad entry; a generator's own :class:`~odg.errors.OdgError` gets ``source`` prefixed."""
+    import importlib
+
+    from odg.errors import OdgError
+
+    if not isinstance(gen, Mapping) or not isinstance(gen.get("_target_"), str):
+        raise LayoutError(f"{source}: generator: expected a mapping with a _target_ (module.function), got {gen!r}")
+    kwargs = {k: v for k, v in gen.items() if k != "_target_"}
+    module, _, attr = gen["_target_"].rpartition(".")
+    try:
+        fn = getattr(importlib.import_module(module), attr)
+    except (ImportError, AttributeError, ValueError):
+        raise LayoutError(f"{source}: generator._target_: cannot import {gen['_target_']!r}") from None
+    try:
+        layout = fn(**kwargs)
+    except OdgError as e:
+        raise LayoutError(f"{source}: {e}") from None
+    except TypeError as e:
+        raise LayoutError(f"{source}: generator {gen['_target_']}: {str(e).splitlines()[0]}") from None
+    if not isinstance(layout, Layout):
+        raise LayoutError(f"{source}: generator {gen['_target_']} returned {type(layout).__name__}, not a Layout")
+    from dataclasses import replace
+
+    return replace(layout, name=str(name) if name is not None else layout.name,
+                   source=f"{source} ({layout.source})")
+
+
 def layout_from_cfg(env_cfg: Any) -> Layout:
-    """Validate a Hydra ``env`` node; the error names the env config it came from."""
+    """Validate a Hydra ``env`` node (or build it with its ``generator``, see
+    :func:`generated_layout`); the error names the env config it came from."""
     from omegaconf import OmegaConf
 
-    node = OmegaConf.to_container(env_cfg, resolve=True) if OmegaConf.is_config(env_cfg) else dict(env_cfg)
+    if OmegaConf.is_config(env_cfg):
+        try:
+            node = OmegaConf.to_container(env_cfg, resolve=True)
+        except Exception as e:  # noqa: BLE001 - an interpolation that does not resolve
+            raise LayoutError(f"env: {str(e).splitlines()[0]}") from None
+    else:
+        node = dict(env_cfg)
     src = node.pop("_source", None) or env_source_file(node.get("name", "?"))
+    if node.get("generator") is not None:
+        extra = [k for k in _GENERATED_FIELDS if k in node]
+        if extra:
+            raise LayoutError(f"{src}: {extra[0]}: not allowed beside generator (the generator makes the layout)")
+        return generated_layout(node["generator"], node.get("name"), src)
     return parse_layout(node, source=src)

@@ -1,0 +1,217 @@
+"""Replanning of the global path on onboard obstacle evidence (beyond the paper, which plans
+once on the overhead map, §3.1, and leaves unmapped obstacles to the selector, §3.3.2).
+
+A replanner is stateful and lives for one episode. The episode loop calls
+``reset(grid, segmentation, goal_xy, planner, segmenter)`` once and then, every control cycle,
+``observe(pose, bev, fallback, t_s)`` with the cycle's odometry pose, its BEV traversability grid
+(None when nothing computed one) and whether the selector had to fall back (no admissible heading);
+a returned :class:`~odg.planning.segment.Segmentation` is the new path, on which the loop resets
+its :class:`~odg.planning.waypoints.ActiveWaypointTracker`. ``active = False`` (as
+:class:`NoReplanner`) tells the loop not to call it at all, so the paper's loop is unchanged.
+
+:class:`OnboardReplanner`:
+
+* every cycle, the BEV's obstacle cells (deflated to the observed points, see
+  :mod:`odg.mapping.bev_to_grid`) are moved into M's world frame with the odometry pose and
+  accumulated;
+* progress is the arc length reached along the current plan (the waypoint tracker's monotone
+  projection); a **stall** is ``stall_s`` seconds in which it grew by no more than
+  ``min_progress_m``; **no heading** is a selector fallback in every cycle for ``no_heading_s``;
+* on either (at most once per ``cooldown_s``), the accumulated cells (dilated by
+  ``mark_radius_m``) are written into M as OCCUPIED and the same planner plans from the odometry
+  position to the goal; the same segmenter segments the new path. If the robot stands within its
+  radius of a marked cell (it stalled against it) the start would be lethal: the planner is then
+  asked again with the cells within ``clear_start_m`` of the start cleared. When no path exists
+  the old one is kept and the attempt is repeated after ``cooldown_s``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import cv2
+import numpy as np
+
+from odg.errors import OdgError, PlanningError
+from odg.mapping.bev import BEVGrid, inflation_kernel
+from odg.mapping.bev_to_grid import bev_obstacle_cells
+from odg.mapping.grid import OCCUPIED, OccupancyGrid
+from odg.planning.segment import Segmentation
+from odg.planning.waypoints import ActiveWaypointTracker
+
+
+@dataclass(frozen=True)
+class ReplanEvent:
+    """One replanning attempt: when (sim ``t_s``), why (``stall`` | ``no_heading``), from where,
+    how many onboard cells were marked in M so far, and the new path (None when planning failed,
+    then ``error`` says why)."""
+
+    t_s: float
+    reason: str
+    start_xy: tuple[float, float]
+    marked_cells: int
+    segmentation: Segmentation | None = None
+    error: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.segmentation is not None
+
+    def to_dict(self) -> dict:
+        d = {"t_s": float(self.t_s), "reason": self.reason, "ok": self.ok,
+             "start": [float(v) for v in self.start_xy], "marked_cells": int(self.marked_cells),
+             "error": self.error}
+        if self.segmentation is not None:
+            d["planned_path"] = self.segmentation.points.tolist()
+            d["breakpoints"] = [int(b) for b in self.segmentation.breakpoints]
+        return d
+
+
+class NoReplanner:
+    """The paper's behaviour: the path planned once on the overhead map is kept."""
+
+    active = False
+    needs_bev = False
+
+    def __init__(self) -> None:
+        self.events: list[ReplanEvent] = []
+
+    def reset(self, grid: OccupancyGrid, segmentation: Segmentation, goal_xy, planner: Callable,
+              segmenter: Callable) -> None:
+        self.events = []
+
+    def observe(self, pose, bev: BEVGrid | None, fallback: bool, t_s: float) -> Segmentation | None:
+        return None
+
+    def onboard_obstacles_xy(self) -> np.ndarray:
+        return np.zeros((0, 2))
+
+
+class OnboardReplanner:
+    """Stall / no-heading triggered replanning on M updated with onboard obstacles (module doc)."""
+
+    active = True
+    needs_bev = True
+
+    def __init__(
+        self,
+        stall_s: float = 6.0,
+        min_progress_m: float = 0.3,
+        no_heading_s: float = 2.0,
+        cooldown_s: float = 4.0,
+        mark_radius_m: float = 0.05,
+        max_range_m: float | None = 3.0,
+        clear_start_m: float = 0.3,
+        robot_radius: float = 0.17,
+        bev_margin: float = 0.05,
+    ) -> None:
+        for name, v in (("stall_s", stall_s), ("no_heading_s", no_heading_s)):
+            if not v > 0:
+                raise OdgError(f"replanner.{name} must be > 0, got {v}")
+        for name, v in (("min_progress_m", min_progress_m), ("cooldown_s", cooldown_s),
+                        ("mark_radius_m", mark_radius_m), ("clear_start_m", clear_start_m),
+                        ("robot_radius", robot_radius), ("bev_margin", bev_margin)):
+            if not v >= 0:
+                raise OdgError(f"replanner.{name} must be >= 0, got {v}")
+        if max_range_m is not None and not max_range_m > 0:
+            raise OdgError(f"replanner.max_range_m must be > 0 (or null for the whole BEV), got {max_range_m}")
+        self.stall_s = float(stall_s)
+        self.min_progress_m = float(min_progress_m)
+        self.no_heading_s = float(no_heading_s)
+        self.cooldown_s = float(cooldown_s)
+        self.mark_radius_m = float(mark_radius_m)
+        self.max_range_m = None if max_range_m is None else float(max_range_m)
+        self.clear_start_m = float(clear_start_m)
+        self.deflate_m = float(robot_radius) + float(bev_margin)  # the BEV's own inflation
+        self.events: list[ReplanEvent] = []
+        self._grid: OccupancyGrid | None = None
+
+    # ------------------------------------------------------------------ episode interface
+    def reset(self, grid: OccupancyGrid, segmentation: Segmentation, goal_xy, planner: Callable,
+              segmenter: Callable) -> None:
+        self._grid = grid
+        self._goal = np.asarray(goal_xy, dtype=np.float64)[:2]
+        self._planner, self._segmenter = planner, segmenter
+        self._marks = np.zeros(grid.shape, dtype=bool)
+        self.events = []
+        self._last_attempt: float | None = None
+        self._follow(segmentation)
+
+    def observe(self, pose, bev: BEVGrid | None, fallback: bool, t_s: float) -> Segmentation | None:
+        if self._grid is None:
+            raise OdgError("replanner: observe() before reset()")
+        pose = np.asarray(pose, dtype=np.float64)
+        if bev is not None:
+            self.mark(bev, pose)
+        self._tracker.update(pose[:2])
+        if self._ref_t is None or self._tracker.progress_m > self._ref_progress + self.min_progress_m:
+            self._ref_t, self._ref_progress = t_s, self._tracker.progress_m
+        if not fallback:
+            self._fallback_since = None
+        elif self._fallback_since is None:
+            self._fallback_since = t_s
+        reason = self.trigger(t_s)
+        if reason is None:
+            return None
+        return self.replan(pose, reason, t_s)
+
+    # ------------------------------------------------------------------ parts
+    def trigger(self, t_s: float) -> str | None:
+        """``stall``, ``no_heading`` or None at sim time ``t_s`` (cooldown included)."""
+        if self._last_attempt is not None and t_s - self._last_attempt < self.cooldown_s - 1e-9:
+            return None
+        if t_s - self._ref_t >= self.stall_s - 1e-9:
+            return "stall"
+        if self._fallback_since is not None and t_s - self._fallback_since >= self.no_heading_s - 1e-9:
+            return "no_heading"
+        return None
+
+    def mark(self, bev: BEVGrid, pose) -> int:
+        """Accumulate the BEV's obstacle cells seen from ``pose``; returns how many cells it held."""
+        rows, cols = bev_obstacle_cells(bev, pose, self._grid, self.deflate_m, self.max_range_m)
+        self._marks[rows, cols] = True
+        return len(rows)
+
+    def updated_grid(self) -> OccupancyGrid:
+        """M with the accumulated onboard cells (dilated by ``mark_radius_m``) OCCUPIED."""
+        marks = self._marks
+        if self.mark_radius_m > 0 and marks.any():
+            k = inflation_kernel(self.mark_radius_m, self._grid.resolution)
+            marks = cv2.dilate(marks.astype(np.uint8), k).astype(bool)
+        return OccupancyGrid(np.where(marks, OCCUPIED, self._grid.grid), self._grid.origin_xy,
+                             self._grid.resolution)
+
+    def onboard_obstacles_xy(self) -> np.ndarray:
+        """World centres (K, 2) of the marked cells that M did not already hold as OCCUPIED."""
+        rr, cc = np.nonzero(self._marks & (self._grid.grid != OCCUPIED))
+        return self._grid.cell_to_world(rr, cc)
+
+    def replan(self, pose, reason: str, t_s: float) -> Segmentation | None:
+        """Plan on :meth:`updated_grid` from ``pose``; the new segmentation, or None (old kept)."""
+        self._last_attempt = t_s
+        start = np.asarray(pose, dtype=np.float64)[:2]
+        grid = self.updated_grid()
+        seg, err = None, ""
+        try:
+            try:
+                path = self._planner(grid, start, self._goal)
+            except PlanningError:
+                if not self.clear_start_m > 0:
+                    raise
+                path = self._planner(grid, start, self._goal, clear_start_radius=self.clear_start_m)
+            seg = self._segmenter(path.points)
+        except PlanningError as e:
+            err = str(e)
+        self.events.append(ReplanEvent(float(t_s), reason, (float(start[0]), float(start[1])),
+                                       int(self._marks.sum()), seg, err))
+        if seg is not None:
+            self._follow(seg, t_s)
+        return seg
+
+    def _follow(self, seg: Segmentation, t_s: float | None = None) -> None:
+        """Judge progress on ``seg`` from sim time ``t_s`` on (None: from the next observation)."""
+        self._tracker = ActiveWaypointTracker(seg.points, seg.breakpoints)
+        self._ref_t: float | None = t_s
+        self._ref_progress = 0.0
+        self._fallback_since: float | None = None

@@ -1,0 +1,41 @@
+"""Success rate and closeness against odometry noise from a ``+sweep=odometry_noise`` sweep.
+
+    python run.py -m +sweep=odometry_noise hydra/launcher=joblib hydra.launcher.n_jobs=2
+    python runners/odometry_figure.py multirun/odometry_noise
+
+Writes ``odometry_noise.png`` (SR and closeness against the noise level k, one line per method,
+mean ± 1 standard error over all paths and seeds of a level; see odg/eval/odometry_sweep.py) and
+``odometry_noise.csv`` (the aggregate: method, noise_level, n, SR, SR_se, closeness_m,
+closeness_se) into the sweep dir.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from odg.cli import user_errors  # noqa: E402
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("sweep_dir", type=Path)
+    a = ap.parse_args(argv)
+    with user_errors():
+        from odg.eval.odometry_sweep import aggregate, figure, level_table
+        from odg.eval.results import load_sweep_records
+
+        agg = aggregate(load_sweep_records(a.sweep_dir))
+        agg.to_csv(a.sweep_dir / "odometry_noise.csv", index=False)
+        out = a.sweep_dir / "odometry_noise.png"
+        figure(agg, title=f"Odometry noise ({a.sweep_dir.name})").savefig(out, dpi=110)
+        print(level_table(agg))
+        print(f"[odometry_figure] {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
