@@ -12,7 +12,7 @@ the goal encoder when the goal is masked, runs the networks through an inference
 the same model and inputs, side by side; the benchmark asserts that for the same noise they give
 the same trajectories (``eager``/``exact``: bit for bit against our eager path, ``fast``: to float
 rounding: relative 1e-5, plus 1e-4 absolute when guided; all within a relative 1e-5 of the
-official replica, whose own batched encoder differs from per-frame encoding at that level). Medians over ``--repeats`` cycles. The
+official replica, whose own batched encoder differs from per-frame encoding at that level). Medians over ``--repeats`` rounds; ratios are medians of per-round ratios. The
 simulator's own stages (onboard render, physics) are timed on the noobs office for completeness.
 
 Last line, for scripts: ``ratio cycle/official=<x> guidance_overhead=<y>`` (default engine,
@@ -66,8 +66,10 @@ def official_explore_step(model, sampler, context_frames, generator, num_samples
 
 
 def _interleaved(fns: dict, repeats: int) -> dict:
-    """Median ms of each callable, run round-robin (one call of each per round) so that a
-    machine that slows down mid-run slows every entry alike and the ratios stay fair. An entry
+    """Median ms of each callable, run round-robin (one call of each per round, in a fresh
+    random order each round) so that a machine that slows down mid-run slows every entry alike,
+    no entry always follows the same neighbour (cache and allocator state), and the ratios stay
+    fair. An entry
     may be ``(setup, fn)``: ``setup`` runs untimed right before ``fn`` (to give every sampling
     variant the same cache state: just after a frame was encoded, as in the real cycle)."""
     fns = {k: v if isinstance(v, tuple) else (None, v) for k, v in fns.items()}
@@ -76,14 +78,19 @@ def _interleaved(fns: dict, repeats: int) -> dict:
             setup()
         fn()
     ts = {k: [] for k in fns}
+    order = np.random.default_rng(0)
+    names = list(fns)
     for _ in range(repeats):
-        for k, (setup, fn) in fns.items():
+        for k in order.permutation(names):
+            setup, fn = fns[k]
             if setup:
                 setup()
             t = time.perf_counter()
             fn()
             ts[k].append(time.perf_counter() - t)
-    return {k: float(np.median(v) * 1e3) for k, v in ts.items()}
+    out = {k: float(np.median(v) * 1e3) for k, v in ts.items()}
+    out["_raw"] = {k: np.asarray(v) for k, v in ts.items()}
+    return out
 
 
 class _Scene:
@@ -164,8 +171,11 @@ def bench(model, label, repeats, frames, scene, engines):
     for name in engines:
         r = {k.split("/", 1)[1]: v for k, v in t.items() if k.startswith(name + "/")}
         r["bev_select"], r["pd"], r["max_diff"] = t["bev_select"], t["pd"], diffs[name]
-        r["ratio"] = r["cycle"] / res["official_step"]
-        r["guidance_overhead"] = max(r["sample_direction"], r["sample_goal"]) / r["sample_unguided"] - 1.0
+        raw = t["_raw"]
+        # per-round ratios (same round = same machine state), then the median over rounds
+        r["ratio"] = float(np.median(raw[f"{name}/cycle"] / raw["official_step"]))
+        r["guidance_overhead"] = max(
+            float(np.median(raw[f"{name}/sample_{g}"] / raw[f"{name}/sample_unguided"])) - 1.0 for g in ("direction", "goal"))
         res[name] = r
         print(f"  {name:7s} {r['encode']:8.2f} {r['sample_unguided']:9.2f} {r['sample_direction']:9.2f} "
               f"{r['sample_goal']:8.2f} {r['cycle']:8.2f} {r['ratio']:6.3f} {r['guidance_overhead']:8.3f}  {diffs[name]:.1e}")

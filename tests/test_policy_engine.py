@@ -45,6 +45,10 @@ def test_exact_engine_is_bit_identical(which, request):
             assert torch.equal(eng("noise_pred_net", sample=a, timestep=torch.tensor(k), global_cond=c), ref)
         x = torch.randn(1, 3, 96, 96, generator=torch.Generator().manual_seed(3))
         assert torch.equal(eng.encode_frame(x), model.vision_encoder.encode_obs_frames(x))
+        ve = model.vision_encoder
+        obs = torch.randn(1, ve.context_size + 1, ve.obs_encoding_size)
+        goal, mask = torch.zeros(1, 1, ve.obs_encoding_size), torch.ones(1, dtype=torch.long)
+        assert torch.equal(eng.fuse(obs, goal, mask), ve.fuse(obs, goal, mask))
 
 
 @pytest.mark.parametrize("which", ["full_model", "small_model"])

@@ -139,3 +139,23 @@ def test_autograd_guidance_works_and_unguided_diagnostic(model, cond):
         c2 = encode(model, torch.randn(1, 12, 96, 96))
         res2 = s.sample(model, c2, num_samples=2, generator=gen(8), guidance=_GradGuidance())
     assert res2.actions_norm.shape == (2, 8, 2)
+
+
+def test_precomputed_ddpm_step_is_bit_identical_to_diffusers():
+    """Issue 5: the sampler's table-driven DDPM step equals ``DDPMScheduler.step`` bit for bit
+    over a whole chain, noise draws included."""
+    from odg.policy.sampler import DiffusionSampler
+
+    s = DiffusionSampler()
+    sch = s.scheduler
+    assert s._steps.supported
+    for seed in range(3):
+        g1, g2 = torch.Generator().manual_seed(seed), torch.Generator().manual_seed(seed)
+        a1 = torch.randn(8, 8, 2, generator=torch.Generator().manual_seed(100 + seed))
+        a2 = a1.clone()
+        for k in sch.timesteps:
+            eps = torch.randn(8, 8, 2, generator=torch.Generator().manual_seed(int(k) + 10 * seed))
+            a1 = sch.step(model_output=eps, timestep=k, sample=a1, generator=g1).prev_sample
+            a2 = s._steps.step(eps, int(k), a2, g2)
+            assert torch.equal(a1, a2)
+        assert torch.equal(g1.get_state(), g2.get_state())

@@ -5,9 +5,9 @@ convention (``engine("noise_pred_net", sample=..., timestep=..., global_cond=...
 ``encode_frame``; everything else is delegated to the eager model. Engines (``policy.engine``):
 
 * ``fast`` (default): the U-Net as a few GEMMs (:mod:`odg.policy.fast_unet`) and the frame
-  encoder traced in the channels-last layout; equal to the eager model to float rounding
+  encoder traced in the channels-last layout, the context transformer traced; equal to the eager model to float rounding
   (~1e-6 on the predicted noise, asserted in ``tests/test_policy_engine.py``);
-* ``exact``: both networks traced with TorchScript and frozen: the same aten kernels in the
+* ``exact``: the networks traced with TorchScript and frozen: the same aten kernels in the
   same order as eager, minus the Python dispatch that dominates these small tensors, so the
   outputs are bit-identical (``torch.equal`` in ``tests/test_policy_engine.py``);
 * ``eager``: the modules as they are (the reference).
@@ -118,14 +118,44 @@ class TracedFrameEncoder:
         return self.eager.encode_obs_frames(frames)
 
 
+class _Fuse(nn.Module):
+    def __init__(self, vision_encoder: nn.Module) -> None:
+        super().__init__()
+        self.ve = vision_encoder
+
+    def forward(self, obs: torch.Tensor, goal: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+        return self.ve.fuse(obs, goal, mask)
+
+
+class TracedFuse:
+    """``vision_encoder.fuse`` (the 4-layer transformer over the context tokens) traced for one
+    goal-masked context (1, C+1, D) + (1, 1, D); bit-identical, ~1.6 -> 1.0 ms full size."""
+
+    def __init__(self, vision_encoder: nn.Module) -> None:
+        self.eager = vision_encoder
+        p = next(vision_encoder.parameters())
+        d, c = vision_encoder.obs_encoding_size, vision_encoder.context_size
+        ex = (torch.zeros(1, c + 1, d, dtype=p.dtype, device=p.device),
+              torch.zeros(1, 1, d, dtype=p.dtype, device=p.device),
+              torch.ones(1, dtype=torch.long, device=p.device))
+        self.shapes = tuple(tuple(x.shape) for x in ex)
+        self.traced = _trace(_Fuse(copy.deepcopy(vision_encoder)), ex)
+
+    def __call__(self, obs: torch.Tensor, goal: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+        if (tuple(obs.shape), tuple(goal.shape), tuple(mask.shape)) == self.shapes and not torch.is_grad_enabled():
+            return self.traced(obs, goal, mask.long())
+        return self.eager.fuse(obs, goal, mask)
+
+
 class NoMaDEngine:
     """A NoMaD with the official call convention whose hot paths may run accelerated."""
 
-    def __init__(self, model: nn.Module, noise_net=None, frame_encoder=None) -> None:
+    def __init__(self, model: nn.Module, noise_net=None, frame_encoder=None, fuser=None) -> None:
         self.model = model
         self.vision_encoder = model.vision_encoder
         self.noise_net = noise_net
         self.frame_encoder = frame_encoder
+        self.fuser = fuser
 
     def __call__(self, func_name: str, **kwargs):
         if func_name == "noise_pred_net" and self.noise_net is not None:
@@ -137,6 +167,12 @@ class NoMaDEngine:
         if self.frame_encoder is not None:
             return self.frame_encoder(frames)
         return self.vision_encoder.encode_obs_frames(frames)
+
+    def fuse(self, obs_tokens: torch.Tensor, goal_token: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+        """Context vector from cached tokens (``vision_encoder.fuse``)."""
+        if self.fuser is not None:
+            return self.fuser(obs_tokens, goal_token, mask)
+        return self.vision_encoder.fuse(obs_tokens, goal_token, mask)
 
 
 def make_engine(model: nn.Module, name: str = "fast", num_samples: int = 8, horizon: int = 8,
@@ -157,4 +193,4 @@ def make_engine(model: nn.Module, name: str = "fast", num_samples: int = 8, hori
         from odg.policy.fast_unet import GemmUnet1D
 
         unet = GemmUnet1D(model.noise_pred_net, num_samples=num_samples, horizon=horizon)
-    return NoMaDEngine(model, unet, encoder)
+    return NoMaDEngine(model, unet, encoder, TracedFuse(ve))

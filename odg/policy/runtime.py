@@ -70,10 +70,9 @@ class PolicyRunner:
     @torch.no_grad()
     def context(self) -> torch.Tensor:
         """Goal-masked context vector c_t (1, D) from the cached tokens."""
-        ve = self.model.vision_encoder
         obs = torch.stack(list(self._tokens), 0).unsqueeze(0)  # (1, C+1, D)
         goal = torch.zeros((1, 1, obs.shape[-1]), dtype=obs.dtype)
-        return ve.fuse(obs, goal, torch.ones(1, dtype=torch.long))
+        return self.engine.fuse(obs, goal, torch.ones(1, dtype=torch.long))
 
     def act(self, generator: torch.Generator, guidance=None, guide_steps: int = 0,
             return_unguided: bool = False) -> PolicyOutput:

@@ -77,6 +77,46 @@ def encode(model: torch.nn.Module, obs_img: torch.Tensor, goal_img: torch.Tensor
     return model("vision_encoder", obs_img=obs_img, goal_img=goal_img, input_goal_mask=mask)
 
 
+class _DDPMSteps:
+    """``DDPMScheduler.step`` for the configuration NoMaD uses (epsilon prediction, clipped x0,
+    ``fixed_small`` variance), with the per-timestep scalars computed once, by the scheduler's
+    own arithmetic, instead of on every call. The tensor operations are the scheduler's, in its
+    order, so the result is bit-identical (``tests/test_policy_sampler.py``); it saves ~0.1 ms of
+    Python per step. ``supported`` is False for any other configuration (then the scheduler's
+    own ``step`` runs)."""
+
+    def __init__(self, scheduler) -> None:
+        cfg = scheduler.config
+        self.supported = (cfg.prediction_type == "epsilon" and cfg.variance_type == "fixed_small"
+                          and not cfg.thresholding and bool(cfg.clip_sample))
+        self.clip = float(cfg.clip_sample_range) if self.supported else 1.0
+        self.table: dict[int, tuple] = {}
+        if not self.supported:
+            return
+        for t in scheduler.timesteps:
+            prev_t = scheduler.previous_timestep(t)
+            alpha_prod_t = scheduler.alphas_cumprod[t]
+            alpha_prod_t_prev = scheduler.alphas_cumprod[prev_t] if prev_t >= 0 else scheduler.one
+            beta_prod_t = 1 - alpha_prod_t
+            beta_prod_t_prev = 1 - alpha_prod_t_prev
+            current_alpha_t = alpha_prod_t / alpha_prod_t_prev
+            current_beta_t = 1 - current_alpha_t
+            c_x0 = (alpha_prod_t_prev ** (0.5) * current_beta_t) / beta_prod_t
+            c_xt = current_alpha_t ** (0.5) * beta_prod_t_prev / beta_prod_t
+            std = scheduler._get_variance(t) ** 0.5 if t > 0 else None
+            self.table[int(t)] = (beta_prod_t ** (0.5), alpha_prod_t ** (0.5), c_x0, c_xt, std)
+
+    def step(self, eps: torch.Tensor, t: int, sample: torch.Tensor, generator) -> torch.Tensor:
+        sqrt_beta, sqrt_alpha, c_x0, c_xt, std = self.table[t]
+        x0 = ((sample - sqrt_beta * eps) / sqrt_alpha).clamp(-self.clip, self.clip)
+        prev = c_x0 * x0 + c_xt * sample
+        if std is not None:
+            gen_device = generator.device if isinstance(generator, torch.Generator) else eps.device
+            noise = torch.randn(eps.shape, generator=generator, device=gen_device, dtype=eps.dtype).to(eps.device)
+            prev = prev + std * noise
+        return prev
+
+
 class DiffusionSampler:
     """Official NoMaD DDPM sampler (10 steps, horizon 8, 8 samples) with Eq. 5 guidance hook."""
 
@@ -99,6 +139,8 @@ class DiffusionSampler:
             clip_sample=True,
             prediction_type="epsilon",
         )
+        self.scheduler.set_timesteps(num_diffusion_iters)
+        self._steps = _DDPMSteps(self.scheduler)
 
     def _chain(
         self,
@@ -119,7 +161,10 @@ class DiffusionSampler:
         for i, k in enumerate(timesteps):
             with torch.no_grad():
                 eps = model("noise_pred_net", sample=a, timestep=k, global_cond=cond)
-                a = self.scheduler.step(model_output=eps, timestep=k, sample=a, generator=generator).prev_sample
+                if self._steps.supported and int(k) in self._steps.table:
+                    a = self._steps.step(eps, int(k), a, generator)
+                else:
+                    a = self.scheduler.step(model_output=eps, timestep=k, sample=a, generator=generator).prev_sample
             if guidance is not None and i >= first_guided:
                 with torch.inference_mode(False):
                     out = guidance.apply(a.clone())
