@@ -14,6 +14,7 @@ defaults:
   - segmenter: rdp
   - logger: local
   - episode: default
+  - numerics: fast          # fast | exact (bit-identical to the eager model and to older runs)
   - override hydra/job_logging: none
   - override hydra/hydra_logging: none
   - _self_

@@ -99,3 +99,10 @@ def test_randobs_inherits_noobs():
     assert OmegaConf.to_container(a.furniture) == OmegaConf.to_container(b.furniture)
     assert OmegaConf.to_container(a.paths) == OmegaConf.to_container(b.paths)
     assert b.post_map_obstacles.random.count > 0
+
+
+@pytest.mark.parametrize("option,engine,autograd", [("fast", "fast", False), ("exact", "exact", True)])
+def test_numerics_preset_sets_engine_and_gradient(option, engine, autograd):
+    for method in ("nomad", "odg_full", "navidiffusor"):
+        cfg = _compose(f"method={method}", f"numerics={option}")
+        assert cfg.policy.engine == engine and cfg.guidance.autograd is autograd

@@ -174,3 +174,14 @@ def test_yaml_file_names_file_and_field(tmp_path):
 def test_missing_file(tmp_path):
     with pytest.raises(LayoutError, match="not found"):
         load_layout_file(tmp_path / "nope.yaml")
+
+
+def test_post_map_obstacle_mass():
+    """Light and pushable by default; ``mass: 0`` makes them immovable (randobs_fixed)."""
+    assert parse_layout(BASE, source=SRC).post_map_obstacles.mass == 1.5
+    node = copy.deepcopy(BASE)
+    node.setdefault("post_map_obstacles", {})["mass"] = 0.0
+    assert parse_layout(node, source=SRC).post_map_obstacles.mass == 0.0
+    node["post_map_obstacles"]["mass"] = -1
+    with pytest.raises(LayoutError, match="post_map_obstacles.mass"):
+        parse_layout(node, source=SRC)

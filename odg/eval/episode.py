@@ -157,7 +157,7 @@ def prepare_scene(
             return True
 
         post = list(layout.post_map_obstacles.fixed) + place_random_obstacles(layout, planned, all_reachable)
-        world.add_post_map_obstacles(post)
+        world.add_post_map_obstacles(post, mass=layout.post_map_obstacles.mass)
         free, tg = true_free_of(post)
         p = layout.path(path_index)
         try:

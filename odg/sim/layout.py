@@ -90,6 +90,7 @@ class RandomObstacles:
 class PostMapObstacles:
     fixed: tuple[Obstacle, ...] = ()
     random: RandomObstacles = field(default_factory=RandomObstacles)
+    mass: float = 1.5  # kg per obstacle: light enough for the robot to push (a bin, a bag); 0 = immovable
 
 
 @dataclass(frozen=True)
@@ -234,6 +235,8 @@ def parse_layout(node: Mapping, source: str = "<layout>") -> Layout:
         height_range=ctx.vec(rnode.get("height_range", rdef.height_range), 2, "post_map_obstacles.random.height_range", positive=True),
         lateral_offset=ctx.number(rnode.get("lateral_offset", rdef.lateral_offset), "post_map_obstacles.random.lateral_offset", nonneg=True),
     )
+    mass = ctx.number(pm.get("mass", PostMapObstacles.mass) if isinstance(pm, Mapping) else PostMapObstacles.mass,
+                      "post_map_obstacles.mass", nonneg=True)
 
     path_nodes = ctx.get(node, "paths", "")
     if not isinstance(path_nodes, Sequence) or isinstance(path_nodes, str) or not path_nodes:
@@ -280,7 +283,7 @@ def parse_layout(node: Mapping, source: str = "<layout>") -> Layout:
             raise ctx.fail(w, "width and height_px must be > 0")
     return Layout(
         name=name, room=room, furniture=furniture, paths=tuple(paths),
-        post_map_obstacles=PostMapObstacles(fixed=fixed, random=random),
+        post_map_obstacles=PostMapObstacles(fixed=fixed, random=random, mass=mass),
         overhead_cameras=tuple(cams), source=source,
     )
 
