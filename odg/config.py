@@ -115,17 +115,32 @@ def build_parts(cfg: DictConfig) -> Parts:
     )
 
 
+# One loaded model + inference engine per process, reused by every episode a launcher worker
+# runs: tracing costs ~1 s and TorchScript keeps ~60 MB of every traced graph alive (measured:
+# a joblib worker grew to 11 GB over 170 episodes before this cache), so build once per key.
+_POLICY_CACHE: dict = {}
+
+
 def load_policy(cfg: DictConfig, robot, rate_hz: float):
-    """A :class:`~odg.policy.runtime.PolicyRunner` for ``cfg.policy``."""
+    """A :class:`~odg.policy.runtime.PolicyRunner` for ``cfg.policy`` (model and engine cached
+    per process; the runner, which holds the episode's frame tokens, is new each time)."""
     from odg.errors import CheckpointError
     from odg.policy.checkpoint import load_nomad
+    from odg.policy.engine import make_engine
     from odg.policy.runtime import PolicyRunner
 
     pc = cfg.policy
     path = None if OmegaConf.is_missing(pc, "checkpoint") else pc.get("checkpoint")
     if path is None:
         raise CheckpointError(f"policy={pc.name}: set policy.checkpoint=/path/to/nomad.pth")
-    model = load_nomad(path)
-    return PolicyRunner(model, num_samples=int(pc.num_samples), num_diffusion_iters=int(pc.num_diffusion_iters),
-                        max_v=robot.max_v, rate_hz=rate_hz, threads=pc.get("threads"),
-                        engine=str(pc.get("engine", "fast")))
+    engine, samples = str(pc.get("engine", "fast")), int(pc.num_samples)
+    p = Path(str(path)).expanduser()
+    stat = p.stat() if p.is_file() else None
+    key = (str(p.resolve()), stat.st_mtime_ns if stat else None, stat.st_size if stat else None, engine, samples)
+    if key not in _POLICY_CACHE:
+        _POLICY_CACHE.clear()  # keep one: a sweep over checkpoints must not accumulate them
+        model = load_nomad(path)  # raises the one-line CheckpointError for a missing/bad file
+        _POLICY_CACHE[key] = (model, make_engine(model, engine, num_samples=samples))
+    model, eng = _POLICY_CACHE[key]
+    return PolicyRunner(model, num_samples=samples, num_diffusion_iters=int(pc.num_diffusion_iters),
+                        max_v=robot.max_v, rate_hz=rate_hz, threads=pc.get("threads"), engine=eng)

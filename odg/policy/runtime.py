@@ -26,7 +26,7 @@ import numpy as np
 import torch
 
 from odg.policy.actions import metres_per_unit as _mpu
-from odg.policy.engine import make_engine
+from odg.policy.engine import NoMaDEngine, make_engine
 from odg.policy.preprocess import frame_to_tensor
 from odg.policy.sampler import DiffusionSampler, SampleResult
 
@@ -41,13 +41,18 @@ class PolicyRunner:
     """Holds a NoMaD model, its sampler and the frame-token cache of one episode."""
 
     def __init__(self, model: torch.nn.Module, num_samples: int = 8, num_diffusion_iters: int = 10,
-                 max_v: float = 0.31, rate_hz: float = 4.0, threads: int | None = None, engine: str = "fast"):
+                 max_v: float = 0.31, rate_hz: float = 4.0, threads: int | None = None, engine: "str | NoMaDEngine" = "fast"):
         if threads:
             torch.set_num_threads(int(threads))
         self.model = model.eval()
         self.sampler = DiffusionSampler(num_diffusion_iters=num_diffusion_iters, num_samples=num_samples)
-        self.engine = make_engine(self.model, engine, num_samples=num_samples, horizon=self.sampler.horizon,
-                                  action_dim=self.sampler.action_dim)
+        if isinstance(engine, NoMaDEngine):  # a prebuilt engine (cached across episodes)
+            if engine.model is not self.model:
+                raise ValueError("PolicyRunner: the engine was built for another model")
+            self.engine = engine
+        else:
+            self.engine = make_engine(self.model, engine, num_samples=num_samples, horizon=self.sampler.horizon,
+                                      action_dim=self.sampler.action_dim)
         self.num_samples = num_samples
         self.metres_per_unit = _mpu(max_v, rate_hz)
         self.context_size = model.vision_encoder.context_size
