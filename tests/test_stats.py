@@ -151,3 +151,19 @@ def test_runner_ci_auto_and_flag(tmp_path, capsys):
     assert run([str(big), "--no-ci", "--out", str(tmp_path / "o")]) == 0
     assert not (tmp_path / "o" / "table_ci.md").exists()
     capsys.readouterr()
+
+
+def test_pairs_hold_the_sweep_condition_equal():
+    """A sweep over a non-method knob (e.g. odometry noise) repeats (env, path, seed) once per
+    level: episodes pair within the same condition (config minus the method-defining groups)."""
+    base = dict(env="randobs", path=1, seed=0, collided=False, collisions=0, path_length_m=5.0,
+                shortest_path_m=4.5, steps=80, sim_time_s=20.0, wall_time_s=5.0)
+    rows = []
+    for level, (clo_full, clo_nomad) in enumerate(((0.2, 4.0), (0.5, 4.0))):
+        for m, clo in (("odg_full", clo_full), ("nomad", clo_nomad)):
+            cfg = {"method": {"name": m}, "guidance": {"w": m}, "odometry_noise_level": level, "path": 1, "seed": 0}
+            rows.append(dict(base, method=m, success=m == "odg_full", closeness_m=clo, spl=0.9, config=cfg))
+    df = records_to_frame(rows, with_env_seed=True)
+    assert df["condition"].nunique() == 2
+    c = S.paired_comparison(df, "nomad", "Clo.")
+    assert c.n == 2 and c.diff.mean == pytest.approx(((0.2 - 4.0) + (0.5 - 4.0)) / 2)

@@ -98,6 +98,22 @@ def env_seed_of(record: dict):
     return seed if isinstance(seed, int) and not isinstance(seed, bool) else None
 
 
+#: config keys that define the *method* (or do not change the episode): everything else in an
+#: episode's config is its condition, which paired comparisons must hold equal
+_METHOD_KEYS = ("method", "guidance", "selector", "replanner", "hydra", "logger", "resume", "plot", "sweep_name")
+
+
+def condition_of(record: dict) -> str:
+    """Hash of an episode's config without the method-defining keys (env, path, seed, episode
+    rules, odometry noise, policy, ...): two methods' episodes pair iff their conditions match."""
+    import hashlib
+    import json
+
+    cfg = record.get("config") if isinstance(record.get("config"), dict) else {}
+    node = {k: v for k, v in cfg.items() if k not in _METHOD_KEYS}
+    return hashlib.sha256(json.dumps(node, sort_keys=True, default=str).encode()).hexdigest()[:12]
+
+
 def records_to_frame(records: list[dict], with_env_seed: bool = False) -> pd.DataFrame:
     """One row per episode with the scalar columns :data:`COLUMNS` (missing values NaN/NA),
     sorted as :func:`sort_frame`; ``with_env_seed`` adds ``env_seed`` (:func:`env_seed_of`, NA
@@ -106,7 +122,10 @@ def records_to_frame(records: list[dict], with_env_seed: bool = False) -> pd.Dat
     df = pd.DataFrame(rows, columns=list(COLUMNS))
     if with_env_seed:
         df["env_seed"] = pd.array([env_seed_of(r) for r in records], dtype="Int64")
+        df["condition"] = [condition_of(r) for r in records]
     for c, t in _DTYPES.items():
+        if c not in df.columns:
+            continue
         if t is bool:
             df[c] = df[c].fillna(False).astype(bool)
         elif t is float:

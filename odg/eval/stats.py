@@ -35,7 +35,7 @@ LEVEL = 0.95
 #: (label, source column) of the metrics with CIs; decimals and direction as odg.eval.tables
 METRICS: tuple[tuple[str, str], ...] = (("SR", "success"), ("Clo.", "closeness_m"), ("CR", "collided"), ("SPL", "spl"))
 #: columns that identify one episode across methods (``env_seed`` only when present)
-MATCH_KEYS: tuple[str, ...] = ("env", "env_seed", "path", "seed")
+MATCH_KEYS: tuple[str, ...] = ("env", "env_seed", "path", "seed", "condition")
 REFERENCE = "odg_full"
 _FAMILY = re.compile(r"^(.*\D)_(\d+)$")
 
