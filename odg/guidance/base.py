@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from odg.policy.actions import ACTION_MAX, ACTION_MIN, to_positions
+from odg.policy.actions import to_positions, unnormalize, unnormalize_slope
 
 
 @dataclass(frozen=True)
@@ -63,11 +63,10 @@ class CostGuidance:
         """grad_a F(a), (S, T, 2): closed form when :meth:`cost_grad` gives one, else autograd."""
         a = a.detach()
         if not self.autograd and type(self).cost_grad is not CostGuidance.cost_grad:
-            lo, hi = torch.tensor(ACTION_MIN, dtype=a.dtype), torch.tensor(ACTION_MAX, dtype=a.dtype)
-            deltas = (0.5 * (a + 1.0) * (hi - lo) + lo) * target.metres_per_unit  # Eq. 3, metres
-            grads = self.cost_grad(torch.cumsum(deltas, dim=1), deltas, target)
+            deltas = unnormalize(a) * target.metres_per_unit  # Eq. 3, metres
+            grads = self.cost_grad(torch.cumsum(deltas, dim=1), deltas, target)  # Eq. 4
             if grads is not None:
-                return self._chain_rule(a, grads, 0.5 * (hi - lo) * target.metres_per_unit)
+                return self._chain_rule(a, grads, unnormalize_slope(a) * target.metres_per_unit)
         with torch.enable_grad():
             x = a.clone().requires_grad_(True)
             (g,) = torch.autograd.grad(self.value(x, target), x)

@@ -24,6 +24,7 @@ __all__ = [
     "get_delta",
     "normalize_deltas",
     "unnormalize",
+    "unnormalize_slope",
     "to_positions",
     "to_metres",
     "metres_per_unit",
@@ -71,6 +72,12 @@ def unnormalize(a: A) -> A:
     """Eq. 3: delta = 1/2 (a + 1) * (max - min) + min. Differentiable for tensors."""
     lo, hi = _stats(a)
     return 0.5 * (a + 1.0) * (hi - lo) + lo
+
+
+def unnormalize_slope(like: Array) -> Array:
+    """d delta / d a of Eq. 3, per action dimension: (max - min) / 2 (constant, the map is affine)."""
+    lo, hi = _stats(like)
+    return 0.5 * (hi - lo)
 
 
 def to_positions(a: A) -> A:
