@@ -21,10 +21,13 @@ from __future__ import annotations
 
 import copy
 import warnings
+from typing import Callable
+
 import torch
 from torch import nn
 
-__all__ = ["ENGINES", "TracedNoiseNet", "TracedFrameEncoder", "NoMaDEngine", "make_engine"]
+__all__ = ["ENGINES", "NoMaDEngine", "make_engine", "trace_frozen", "traced_noise_net", "traced_frame_encoder",
+           "traced_fuse"]
 
 ENGINES = ("fast", "exact", "eager")
 
@@ -45,6 +48,30 @@ def _explicit_swish(net: nn.Module) -> nn.Module:
     return net
 
 
+def trace_frozen(module: nn.Module, example: tuple) -> torch.jit.ScriptModule:
+    """TorchScript trace (for the ``example`` shapes) + freeze of an eval-mode module."""
+    with torch.no_grad(), warnings.catch_warnings():
+        warnings.simplefilter("ignore", torch.jit.TracerWarning)
+        traced = torch.jit.trace(module.eval(), example, check_trace=False)
+    return torch.jit.freeze(traced)
+
+
+class _Specialised:
+    """``module`` traced for the tensors in ``example``; a call whose tensors match them in
+    shape and dtype (with grad off) runs the trace, any other call ``eager`` (same arguments)."""
+
+    def __init__(self, module: nn.Module, example: tuple, eager: Callable) -> None:
+        self.eager = eager
+        self.signature = [(tuple(x.shape), x.dtype) for x in example]
+        self.traced = trace_frozen(module, example)
+
+    def __call__(self, *args):
+        if (not torch.is_grad_enabled() and len(args) == len(self.signature)
+                and all(torch.is_tensor(a) and (tuple(a.shape), a.dtype) == sig for a, sig in zip(args, self.signature))):
+            return self.traced(*args)
+        return self.eager(*args)
+
+
 class _UnetCall(nn.Module):
     def __init__(self, unet: nn.Module) -> None:
         super().__init__()
@@ -54,68 +81,14 @@ class _UnetCall(nn.Module):
         return self.unet(sample, timestep, global_cond=global_cond)
 
 
-def _trace(module: nn.Module, example: tuple) -> torch.jit.ScriptModule:
-    with torch.no_grad(), warnings.catch_warnings():
-        warnings.simplefilter("ignore", torch.jit.TracerWarning)
-        traced = torch.jit.trace(module.eval(), example, check_trace=False)
-    return torch.jit.freeze(traced)
-
-
-class TracedNoiseNet:
-    """``ConditionalUnet1D`` specialised to one (samples, horizon, action_dim, cond_dim) shape.
-
-    Call as ``net(sample, timestep, global_cond)``; other shapes and grad-enabled calls go to
-    the eager module.
-    """
-
-    def __init__(self, unet: nn.Module, num_samples: int, horizon: int, action_dim: int, cond_dim: int) -> None:
-        self.eager = unet
-        p = next(unet.parameters())
-        ex = (torch.zeros(num_samples, horizon, action_dim, dtype=p.dtype, device=p.device),
-              torch.tensor(0, dtype=torch.long, device=p.device),
-              torch.zeros(num_samples, cond_dim, dtype=p.dtype, device=p.device))
-        self.shape = tuple(ex[0].shape)
-        self.cond_shape = tuple(ex[2].shape)
-        self.traced = _trace(_UnetCall(copy.deepcopy(unet)), ex)
-
-    def __call__(self, sample: torch.Tensor, timestep, global_cond: torch.Tensor) -> torch.Tensor:
-        if (tuple(sample.shape) == self.shape and tuple(global_cond.shape) == self.cond_shape
-                and not torch.is_grad_enabled() and torch.is_tensor(timestep) and timestep.ndim == 0):
-            return self.traced(sample, timestep.long(), global_cond)
-        return self.eager(sample, timestep, global_cond=global_cond)
-
-
 class _EncodeFrames(nn.Module):
-    def __init__(self, vision_encoder: nn.Module) -> None:
+    def __init__(self, vision_encoder: nn.Module, memory_format: torch.memory_format) -> None:
         super().__init__()
-        self.ve = vision_encoder
+        self.ve = vision_encoder.to(memory_format=memory_format)
+        self.memory_format = memory_format
 
     def forward(self, frames: torch.Tensor) -> torch.Tensor:
-        return self.ve.encode_obs_frames(frames)
-
-
-class TracedFrameEncoder:
-    """``vision_encoder.encode_obs_frames`` traced for one frame (1, 3, H, W).
-
-    ``channels_last=True`` stores the convolution weights and activations NHWC, the layout
-    oneDNN's kernels prefer (~15 % faster here, equal to float rounding, not bit-exact).
-    """
-
-    def __init__(self, vision_encoder: nn.Module, image_size: int, channels_last: bool = False) -> None:
-        self.eager = vision_encoder
-        ve = _explicit_swish(copy.deepcopy(vision_encoder))
-        self.memory_format = torch.channels_last if channels_last else torch.contiguous_format
-        ve = ve.to(memory_format=self.memory_format)
-        p = next(ve.parameters())
-        ex = torch.zeros(1, 3, image_size, image_size, dtype=p.dtype, device=p.device)
-        ex = ex.contiguous(memory_format=self.memory_format)
-        self.shape = tuple(ex.shape)
-        self.traced = _trace(_EncodeFrames(ve), (ex,))
-
-    def __call__(self, frames: torch.Tensor) -> torch.Tensor:
-        if tuple(frames.shape) == self.shape and not torch.is_grad_enabled():
-            return self.traced(frames.contiguous(memory_format=self.memory_format))
-        return self.eager.encode_obs_frames(frames)
+        return self.ve.encode_obs_frames(frames.contiguous(memory_format=self.memory_format))
 
 
 class _Fuse(nn.Module):
@@ -127,24 +100,39 @@ class _Fuse(nn.Module):
         return self.ve.fuse(obs, goal, mask)
 
 
-class TracedFuse:
+def traced_noise_net(unet: nn.Module, num_samples: int, horizon: int, action_dim: int, cond_dim: int) -> _Specialised:
+    """``ConditionalUnet1D`` as ``f(sample, timestep, global_cond)``, traced for one shape
+    (a 0-dim int64 timestep, as the scheduler gives)."""
+    p = next(unet.parameters())
+    ex = (torch.zeros(num_samples, horizon, action_dim, dtype=p.dtype, device=p.device),
+          torch.tensor(0, dtype=torch.long, device=p.device),
+          torch.zeros(num_samples, cond_dim, dtype=p.dtype, device=p.device))
+    return _Specialised(_UnetCall(copy.deepcopy(unet)), ex,
+                        lambda sample, timestep, cond: unet(sample, timestep, global_cond=cond))
+
+
+def traced_frame_encoder(vision_encoder: nn.Module, image_size: int, channels_last: bool = False) -> _Specialised:
+    """``vision_encoder.encode_obs_frames`` traced for one frame (1, 3, H, W).
+
+    ``channels_last=True`` stores the convolution weights and activations NHWC, the layout
+    oneDNN's kernels prefer (~5 % faster here, equal to float rounding, not bit-exact).
+    """
+    p = next(vision_encoder.parameters())
+    fmt = torch.channels_last if channels_last else torch.contiguous_format
+    ex = (torch.zeros(1, 3, image_size, image_size, dtype=p.dtype, device=p.device),)
+    return _Specialised(_EncodeFrames(_explicit_swish(copy.deepcopy(vision_encoder)), fmt), ex,
+                        vision_encoder.encode_obs_frames)
+
+
+def traced_fuse(vision_encoder: nn.Module) -> _Specialised:
     """``vision_encoder.fuse`` (the 4-layer transformer over the context tokens) traced for one
     goal-masked context (1, C+1, D) + (1, 1, D); bit-identical, ~1.6 -> 1.0 ms full size."""
-
-    def __init__(self, vision_encoder: nn.Module) -> None:
-        self.eager = vision_encoder
-        p = next(vision_encoder.parameters())
-        d, c = vision_encoder.obs_encoding_size, vision_encoder.context_size
-        ex = (torch.zeros(1, c + 1, d, dtype=p.dtype, device=p.device),
-              torch.zeros(1, 1, d, dtype=p.dtype, device=p.device),
-              torch.ones(1, dtype=torch.long, device=p.device))
-        self.shapes = tuple(tuple(x.shape) for x in ex)
-        self.traced = _trace(_Fuse(copy.deepcopy(vision_encoder)), ex)
-
-    def __call__(self, obs: torch.Tensor, goal: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
-        if (tuple(obs.shape), tuple(goal.shape), tuple(mask.shape)) == self.shapes and not torch.is_grad_enabled():
-            return self.traced(obs, goal, mask.long())
-        return self.eager.fuse(obs, goal, mask)
+    p = next(vision_encoder.parameters())
+    d, c = vision_encoder.obs_encoding_size, vision_encoder.context_size
+    ex = (torch.zeros(1, c + 1, d, dtype=p.dtype, device=p.device),
+          torch.zeros(1, 1, d, dtype=p.dtype, device=p.device),
+          torch.ones(1, dtype=torch.long, device=p.device))
+    return _Specialised(_Fuse(copy.deepcopy(vision_encoder)), ex, vision_encoder.fuse)
 
 
 class NoMaDEngine:
@@ -186,11 +174,11 @@ def make_engine(model: nn.Module, name: str = "fast", num_samples: int = 8, hori
     if name == "eager":
         return NoMaDEngine(model)
     ve = model.vision_encoder
-    encoder = TracedFrameEncoder(ve, image_size, channels_last=(name == "fast"))
+    encoder = traced_frame_encoder(ve, image_size, channels_last=(name == "fast"))
     if name == "exact":
-        unet = TracedNoiseNet(model.noise_pred_net, num_samples, horizon, action_dim, ve.obs_encoding_size)
+        unet = traced_noise_net(model.noise_pred_net, num_samples, horizon, action_dim, ve.obs_encoding_size)
     else:
         from odg.policy.fast_unet import GemmUnet1D
 
         unet = GemmUnet1D(model.noise_pred_net, num_samples=num_samples, horizon=horizon)
-    return NoMaDEngine(model, unet, encoder, TracedFuse(ve))
+    return NoMaDEngine(model, unet, encoder, traced_fuse(ve))

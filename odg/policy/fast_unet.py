@@ -20,12 +20,11 @@ a bit-exact path (``policy.engine=exact``) for users who need bitwise replays of
 
 from __future__ import annotations
 
-import warnings
-
 import torch
 import torch.nn.functional as F
 from torch import nn
 
+from odg.policy.engine import trace_frozen
 from odg.policy.unet1d import ConditionalResidualBlock1D, ConditionalUnet1D, Conv1dBlock
 
 __all__ = ["GemmUnet1D"]
@@ -254,9 +253,7 @@ class GemmUnet1D:
         ex = (torch.zeros(num_samples, horizon, action_dim, dtype=p.dtype, device=p.device),
               self._step_embedding(0), torch.zeros(1, cond_dim, dtype=p.dtype, device=p.device))
         self._traced_shape = tuple(ex[0].shape)
-        with torch.no_grad(), warnings.catch_warnings():
-            warnings.simplefilter("ignore", torch.jit.TracerWarning)
-            self.traced = torch.jit.freeze(torch.jit.trace(self.core, ex, check_trace=False))
+        self.traced = trace_frozen(self.core, ex)
 
     @torch.no_grad()
     def _step_embedding(self, k: int) -> torch.Tensor:
