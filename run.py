@@ -35,7 +35,8 @@ def _line(rec: dict) -> str:
 
 
 def run(cfg: DictConfig, out_dir: Path) -> dict:
-    from odg.config import build_parts, config_hash, load_policy
+    from odg.config import config_hash
+    from odg.factory import build_parts, load_policy
     from odg.eval.episode import prepare_scene, run_episode
     from odg.eval.records import load_complete_record, write_json_atomic
     from odg.eval.report import build_record, save_outputs

@@ -82,7 +82,8 @@ def scaling() -> None:
     import numpy as np
     from hydra import compose, initialize_config_dir
 
-    from odg.config import CONF_DIR, build_parts, load_policy
+    from odg.config import CONF_DIR
+    from odg.factory import build_parts, load_policy
     from odg.eval.episode import prepare_scene, run_episode
 
     base = ["method=odg_full", "env=randobs", "path=1", "episode.time_budget_s=15", "episode.stop_radius=0.0"]

@@ -99,7 +99,8 @@ class _Scene:
     def __init__(self):
         from hydra import compose, initialize_config_dir
 
-        from odg.config import CONF_DIR, build_parts
+        from odg.config import CONF_DIR
+        from odg.factory import build_parts
         from odg.sim.world import World
 
         with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):

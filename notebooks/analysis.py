@@ -15,7 +15,7 @@
 # # ODG-NoMaD — sweep analysis
 #
 # Loads `results.csv` of a sweep directory (env var `ODG_SWEEP_DIR`, default `multirun/paper`),
-# shows paper Tables 1 and 2 (`odg.eval.tables`) and a summary plot (success rate and mean goal
+# shows paper Tables 1 and 2 (`odg.analysis.tables`) and a summary plot (success rate and mean goal
 # closeness per method and env), saved as `summary.png` in the sweep dir.
 # If `results.csv` is missing it is built from the sweep's `episode.json` records.
 #
@@ -41,9 +41,9 @@ if "ipykernel" not in sys.modules:
 import matplotlib.pyplot as plt
 import numpy as np
 
-from odg.eval.results import METHOD_TEXT, ordered_envs, ordered_methods, read_results_csv, write_results_csv
-from odg.eval.tables import summary_text, table_markdown
-from odg.eval.figures_trajectories import METHOD_COLORS, method_color
+from odg.analysis.results import METHOD_TEXT, ordered_envs, ordered_methods, read_results_csv, write_results_csv
+from odg.analysis.tables import summary_text, table_markdown
+from odg.analysis.figures_trajectories import METHOD_COLORS, method_color
 
 SWEEP_DIR = Path(os.environ.get("ODG_SWEEP_DIR", "multirun/paper"))
 csv_path = SWEEP_DIR / "results.csv"

@@ -55,8 +55,8 @@ class SweepContext:
 
 def fig6_trajectories(ctx: SweepContext) -> list[Path]:
     """Paper Fig. 6: one PNG per env/path."""
-    from odg.eval.figures_trajectories import figure_for
-    from odg.eval.results import ordered_envs
+    from odg.analysis.figures_trajectories import figure_for
+    from odg.analysis.results import ordered_envs
 
     written = []
     recs = [r for r in ctx.records if r.get("env") is not None and r.get("path") is not None]
@@ -82,7 +82,7 @@ def _pick(ctx: SweepContext, method: str, env_pref: tuple[str, ...]) -> dict | N
 
 def fig5_guidance_samples(ctx: SweepContext) -> list[Path]:
     """Paper Fig. 5: samples before and after direction guidance, at a recorded odg_noca pose."""
-    from odg.eval.figures_guidance import fig5_from_record
+    from odg.eval.replay import fig5_from_record
 
     rec = _pick(ctx, "odg_noca", ("noobs", "randobs")) or _pick(ctx, "odg_full", ("noobs", "randobs"))
     if rec is None:
@@ -94,7 +94,7 @@ def fig5_guidance_samples(ctx: SweepContext) -> list[Path]:
 
 def fig7_selection_case(ctx: SweepContext) -> list[Path]:
     """Paper Fig. 7: the odg_full step whose selected heading deviates most from the desired one."""
-    from odg.eval.figures_guidance import fig7_from_record
+    from odg.eval.replay import fig7_from_record
 
     rec = _pick(ctx, "odg_full", ("randobs", "noobs"))
     fig = fig7_from_record(rec) if rec is not None else None
@@ -118,7 +118,7 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=None, help="output dir (default: the sweep dir)")
     args = ap.parse_args(argv)
     with user_errors():
-        from odg.eval.results import load_sweep_records
+        from odg.analysis.results import load_sweep_records
 
         sweep = args.sweep_dir
         records = load_sweep_records(sweep)

@@ -4,7 +4,7 @@
     python runners/odometry_figure.py multirun/odometry_noise
 
 Writes ``odometry_noise.png`` (SR and closeness against the noise level k, one line per method,
-mean ± 1 standard error over all paths and seeds of a level; see odg/eval/odometry_sweep.py) and
+mean ± 1 standard error over all paths and seeds of a level; see odg/analysis/odometry_sweep.py) and
 ``odometry_noise.csv`` (the aggregate: method, noise_level, n, SR, SR_se, closeness_m,
 closeness_se) into the sweep dir.
 """
@@ -25,8 +25,8 @@ def main(argv=None) -> int:
     ap.add_argument("sweep_dir", type=Path)
     a = ap.parse_args(argv)
     with user_errors():
-        from odg.eval.odometry_sweep import aggregate, figure, level_table
-        from odg.eval.results import load_sweep_records
+        from odg.analysis.odometry_sweep import aggregate, figure, level_table
+        from odg.analysis.results import load_sweep_records
 
         agg = aggregate(load_sweep_records(a.sweep_dir))
         agg.to_csv(a.sweep_dir / "odometry_noise.csv", index=False)

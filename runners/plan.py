@@ -46,7 +46,7 @@ from omegaconf import DictConfig  # noqa: E402
 
 import odg.config  # noqa: E402,F401  (registers resolvers)
 from odg.cli import ensure_writable_dir, guard_cli, user_errors  # noqa: E402
-from odg.config import instantiate_part  # noqa: E402
+from odg.factory import instantiate_part  # noqa: E402
 from odg.sim.layout import layout_from_cfg  # noqa: E402
 from odg.errors import PlanningError  # noqa: E402
 

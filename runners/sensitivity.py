@@ -27,7 +27,7 @@ def main(argv=None) -> int:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
 
-        from odg.eval.results import load_sweep_records
+        from odg.analysis.results import load_sweep_records
 
         recs = load_sweep_records(a.sweep_dir)
         rows = [{"method": r["method"], "w": r["config"]["guidance"].get("weight"),

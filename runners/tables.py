@@ -13,7 +13,7 @@ With ``--ci``, or by default when every (method, env, path) cell holds n >= 5 ep
 writes ``table_ci.md/.tex`` (per method ``mean [95 % bootstrap CI]`` of SR, Clo., CR, SPL over
 all episodes, and per env when there are several) and ``table_paired.md/.tex`` (``odg_full``
 minus each other method over the same episodes: paired-bootstrap CI and Wilcoxon p); see
-``odg/eval/stats.py``.
+``odg/analysis/stats.py``.
 """
 
 from __future__ import annotations
@@ -39,9 +39,9 @@ def main(argv=None) -> int:
                     help="also log results.csv as a wandb table (offline unless WANDB_MODE=online)")
     args = ap.parse_args(argv)
     with user_errors():
-        from odg.eval.results import load_sweep_records, records_to_frame, write_results_csv
-        from odg.eval.stats import min_cell_count, with_families
-        from odg.eval.tables import all_tables, summary_text
+        from odg.analysis.results import load_sweep_records, records_to_frame, write_results_csv
+        from odg.analysis.stats import min_cell_count, with_families
+        from odg.analysis.tables import all_tables, summary_text
 
         sweep = args.sweep_dir
         records = load_sweep_records(sweep)
@@ -68,7 +68,7 @@ def main(argv=None) -> int:
 
 def _write_ci_tables(df, out: Path) -> None:
     """table_ci.md/.tex and table_paired.md/.tex (paired ones only with odg_full present)."""
-    from odg.eval.tables_ci import ci_latex, ci_markdown, paired_latex, paired_markdown
+    from odg.analysis.tables_ci import ci_latex, ci_markdown, paired_latex, paired_markdown
 
     md = ci_markdown(df)
     (out / "table_ci.md").write_text(md)

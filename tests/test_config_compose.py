@@ -9,7 +9,7 @@ from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 import odg.config  # noqa: F401  (resolvers)
-from odg.config import build_parts
+from odg.factory import build_parts
 
 ROOT = Path(__file__).resolve().parents[1]
 CONF = ROOT / "conf"

@@ -8,7 +8,7 @@ from hydra import compose, initialize_config_dir
 from scipy.ndimage import distance_transform_edt
 
 from conftest import ROOT
-from odg.config import instantiate_part
+from odg.factory import instantiate_part
 from odg.errors import PlanningError
 from odg.eval.episode import _fuse, build_map
 from odg.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid

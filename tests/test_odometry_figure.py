@@ -14,7 +14,7 @@ from hydra import compose, initialize_config_dir
 from conftest import ROOT, run_cli
 from odg.config import safe_dirname
 from odg.errors import OdgError
-from odg.eval.odometry_sweep import AGG_COLUMNS, aggregate, figure, noise_level
+from odg.analysis.odometry_sweep import AGG_COLUMNS, aggregate, figure, noise_level
 
 SWEEP = yaml.safe_load((ROOT / "conf" / "sweep" / "odometry_noise.yaml").read_text())
 

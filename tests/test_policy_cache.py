@@ -5,8 +5,9 @@ from __future__ import annotations
 
 from hydra import compose, initialize_config_dir
 
-from odg import config
-from odg.config import CONF_DIR, load_policy
+from odg import factory
+from odg.config import CONF_DIR
+from odg.factory import load_policy
 from odg.sim.world import RobotSpec
 
 
@@ -21,6 +22,6 @@ def test_episodes_share_one_engine_and_the_cache_holds_one(tiny_checkpoint):
     assert a is not b and a.engine is b.engine and a.model is b.model
     c = load_policy(_cfg(f"policy.checkpoint={tiny_checkpoint}", "policy.num_samples=3"), RobotSpec(), 4.0)
     assert c.engine is not a.engine and c.num_samples == 3
-    assert len(config._POLICY_CACHE) == 1
+    assert len(factory._POLICY_CACHE) == 1
     d = load_policy(_cfg(f"policy.checkpoint={tiny_checkpoint}", "policy.engine=exact"), RobotSpec(), 4.0)
-    assert d.engine.noise_net is not c.engine.noise_net and len(config._POLICY_CACHE) == 1
+    assert d.engine.noise_net is not c.engine.noise_net and len(factory._POLICY_CACHE) == 1

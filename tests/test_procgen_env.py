@@ -11,6 +11,7 @@ import yaml
 from hydra import compose, initialize_config_dir
 
 import odg.config  # noqa: F401  (resolvers)
+import odg.factory
 from odg.errors import LayoutError
 from odg.planning.global_planner import inflated_costmap, plan_path, shortest_path_length
 from odg.planning.segment import segment_path
@@ -114,7 +115,7 @@ def test_disjoint_from_training_rooms(envs):
 def test_hydra_compose_env_seed():
     cfg = _compose("env=procgen", "env.seed=5", "method=odg_full")
     assert cfg.env.name == "procgen_5"
-    parts = odg.config.build_parts(cfg)
+    parts = odg.factory.build_parts(cfg)
     assert parts.layout.name == "procgen_5" and len(parts.layout.paths) == 3
     assert parts.layout.paths == build_procgen(5).layout.paths
     assert "procgen.yaml" in parts.layout.source or "env=procgen" in parts.layout.source

@@ -11,7 +11,8 @@ import pytest
 from hydra import compose, initialize_config_dir
 
 from conftest import ROOT
-from odg.config import build_parts, config_hash
+from odg.config import config_hash
+from odg.factory import build_parts
 from odg.errors import OdgError
 from odg.mapping.bev import FREE as BEV_FREE
 from odg.mapping.bev import OBSTACLE, BEVGrid, inflation_kernel

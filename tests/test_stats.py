@@ -12,9 +12,9 @@ import pandas as pd
 import pytest
 
 from odg.errors import OdgError
-from odg.eval import stats as S
-from odg.eval import tables_ci as TC
-from odg.eval.results import records_to_frame
+from odg.analysis import stats as S
+from odg.analysis import tables_ci as TC
+from odg.analysis.results import records_to_frame
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pandas as pd
 import pytest
 
-from odg.eval import tables as T
-from odg.eval.results import read_results_csv, records_to_frame
+from odg.analysis import tables as T
+from odg.analysis.results import read_results_csv, records_to_frame
 
 # (method, path) -> per-seed (success, closeness, collided, spl), env noobs
 NOOBS = {

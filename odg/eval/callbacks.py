@@ -15,7 +15,7 @@ class WriteResultsCsv(Callback):
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         import warnings
 
-        from odg.eval.results import collect_records, write_results_csv
+        from odg.analysis.results import collect_records, write_results_csv
 
         sweep = Path(config.hydra.sweep.dir)
         with warnings.catch_warnings():

@@ -32,6 +32,7 @@ from odg.planning.segment import Segmentation, segment_path
 from odg.planning.waypoints import ActiveWaypointTracker, body_direction
 from odg.policy.runtime import PolicyRunner
 from odg.eval.metrics import EpisodeMetrics, compute_metrics
+from odg.eval.timing import StageClock
 from odg.sim.groundtruth import scene_grid
 from odg.sim.layout import Layout, Obstacle
 from odg.sim.obstacles import place_random_obstacles
@@ -204,6 +205,16 @@ def choose_sample(positions_m: np.ndarray, direction: np.ndarray, rule: str, way
     return int(np.argmax(cos))
 
 
+def _target(pose: np.ndarray, active: np.ndarray, direction: np.ndarray, metres_per_unit: float) -> GuidanceTarget:
+    """What the guidance steers toward: the (selected) direction and the active waypoint, both in
+    the body frame (x forward, y left)."""
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    rel = active - pose[:2]
+    return GuidanceTarget(direction=np.asarray(direction, dtype=np.float64),
+                          waypoint=np.array([c * rel[0] + s * rel[1], -s * rel[0] + c * rel[1]]),
+                          metres_per_unit=metres_per_unit)
+
+
 def run_episode(
     scene: Scene,
     policy: PolicyRunner,
@@ -237,56 +248,40 @@ def run_episode(
     guided = guidance.active
 
     traj, odom = [world.true_pose()], [odo.pose.copy()]
-    stage = defaultdict(list)
-    log = defaultdict(list)
+    clock, log = StageClock(), defaultdict(list)
     collisions, in_contact, fallbacks = 0, False, 0
     stopped = False
     wall0 = time.perf_counter()
     steps = 0
     for steps in range(1, max_steps + 1):
-        pose = odo.pose
-        t = time.perf_counter()
-        active, _ = tracker.update(pose[:2])
-        d_hat = body_direction(pose, active)
-        frame = world.onboard_frame()
-        t1 = time.perf_counter()
-        stage["render"].append(t1 - t)
-        direction = d_hat
-        grid, fallback = None, False
-        if make_bev:
-            grid = bev(frame.depth.depth, frame.depth.intrinsics, frame.depth.calibration, robot_radius=robot.radius)
-        if needs_bev:
-            sel = selector.select(grid, d_hat)
-            direction = sel.direction
-            fallback = bool(sel.fallback)
-            fallbacks += int(sel.fallback)
-        t2 = time.perf_counter()
-        stage["bev_select"].append(t2 - t1)
+        pose = odo.pose  # odometry pose (known start + relative tracking, §3.3.1)
+        with clock("render"):
+            active, _ = tracker.update(pose[:2])  # active intermediate waypoint of the path
+            d_hat = body_direction(pose, active)  # desired unit direction d̂ (body frame)
+            frame = world.onboard_frame()
+        with clock("bev_select"):
+            grid = bev(frame.depth.depth, frame.depth.intrinsics, frame.depth.calibration,
+                       robot_radius=robot.radius) if make_bev else None  # BEV traversability map
+            sel = selector.select(grid, d_hat) if needs_bev else None  # d̂_trav (Eq. 7)
+        direction = d_hat if sel is None else sel.direction
+        fallback = bool(sel is not None and sel.fallback)
+        fallbacks += int(fallback)
         if replanning:  # the new path is followed from the next cycle on
-            new = replanner.observe(pose, grid, fallback, (steps - 1) * dt)
+            with clock("replan"):
+                new = replanner.observe(pose, grid, fallback, (steps - 1) * dt)
             if new is not None:
                 tracker = ActiveWaypointTracker(new.points, new.breakpoints)
-            t2b = time.perf_counter()
-            stage["replan"].append(t2b - t2)
-            t2 = t2b
-        policy.observe(frame.rgb)
-        t3 = time.perf_counter()
-        stage["encode"].append(t3 - t2)
-        c, s = math.cos(pose[2]), math.sin(pose[2])
-        rel = active - pose[:2]
-        target = GuidanceTarget(direction=np.asarray(direction, dtype=np.float64),
-                                waypoint=np.array([c * rel[0] + s * rel[1], -s * rel[0] + c * rel[1]]),
-                                metres_per_unit=policy.metres_per_unit)
-        out = policy.act(gen, guidance.bind(target) if guided else None, guidance.guide_steps)
-        t4 = time.perf_counter()
-        stage["sample"].append(t4 - t3)
-        k = choose_sample(out.positions_m, target.direction, settings.sample_selection, settings.waypoint_index)
-        wp = out.positions_m[k, settings.waypoint_index]
-        v, w = pd_control(wp, dt=dt, max_v=robot.max_v, max_w=robot.max_w)
-        t5 = time.perf_counter()
-        stage["control"].append(t5 - t4)
-        res = world.step(v, w, dt)
-        stage["physics"].append(time.perf_counter() - t5)
+        with clock("encode"):
+            policy.observe(frame.rgb)  # context of frames, goal masked
+        with clock("sample"):
+            target = _target(pose, active, direction, policy.metres_per_unit)
+            out = policy.act(gen, guidance.bind(target) if guided else None, guidance.guide_steps)  # Eq. 2-6
+        with clock("control"):
+            k = choose_sample(out.positions_m, target.direction, settings.sample_selection, settings.waypoint_index)
+            wp = out.positions_m[k, settings.waypoint_index]
+            v, w = pd_control(wp, dt=dt, max_v=robot.max_v, max_w=robot.max_w)
+        with clock("physics"):
+            res = world.step(v, w, dt)
         odo.integrate(res.increments)
         touching = bool(res.touched)
         collisions += int(touching and not in_contact)
@@ -303,9 +298,7 @@ def run_episode(
     wall = time.perf_counter() - wall0
     traj_a, odom_a = np.asarray(traj), np.asarray(odom)
     metrics = compute_metrics(traj_a[:, :2], goal, collisions, scene.shortest_path_m, settings.success_radius)
-    stage_ms = {k: float(np.median(v) * 1e3) for k, v in stage.items()}
-    stage_ms["cycle"] = float(sum(stage_ms.get(k, 0.0) for k in ("render", "bev_select", "replan", "encode", "sample",
-                                                                  "control")))
+    stage_ms = clock.medians_ms()
     return EpisodeResult(metrics, traj_a, odom_a, steps, steps * dt, wall, budget, stopped, fallbacks, stage_ms,
                          dict(log), replans=list(replanner.events),
                          onboard_obstacles_xy=replanner.onboard_obstacles_xy())

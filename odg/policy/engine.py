@@ -20,11 +20,13 @@ padding (bit-exact, but NoMaD's 3-tap kernels at its 2-step deepest level use ev
 from __future__ import annotations
 
 import copy
-import warnings
-from typing import Callable
 
 import torch
 from torch import nn
+
+from odg.errors import OdgError
+from odg.policy.fast_unet import GemmUnet1D
+from odg.policy.tracing import Specialised, trace_frozen
 
 __all__ = ["ENGINES", "NoMaDEngine", "make_engine", "trace_frozen", "traced_noise_net", "traced_frame_encoder",
            "traced_fuse"]
@@ -46,30 +48,6 @@ def _explicit_swish(net: nn.Module) -> nn.Module:
         if hasattr(m, "_swish"):
             m._swish = _ExplicitSwish()
     return net
-
-
-def trace_frozen(module: nn.Module, example: tuple) -> torch.jit.ScriptModule:
-    """TorchScript trace (for the ``example`` shapes) + freeze of an eval-mode module."""
-    with torch.no_grad(), warnings.catch_warnings():
-        warnings.simplefilter("ignore", torch.jit.TracerWarning)
-        traced = torch.jit.trace(module.eval(), example, check_trace=False)
-    return torch.jit.freeze(traced)
-
-
-class _Specialised:
-    """``module`` traced for the tensors in ``example``; a call whose tensors match them in
-    shape and dtype (with grad off) runs the trace, any other call ``eager`` (same arguments)."""
-
-    def __init__(self, module: nn.Module, example: tuple, eager: Callable) -> None:
-        self.eager = eager
-        self.signature = [(tuple(x.shape), x.dtype) for x in example]
-        self.traced = trace_frozen(module, example)
-
-    def __call__(self, *args):
-        if (not torch.is_grad_enabled() and len(args) == len(self.signature)
-                and all(torch.is_tensor(a) and (tuple(a.shape), a.dtype) == sig for a, sig in zip(args, self.signature))):
-            return self.traced(*args)
-        return self.eager(*args)
 
 
 class _UnetCall(nn.Module):
@@ -100,18 +78,18 @@ class _Fuse(nn.Module):
         return self.ve.fuse(obs, goal, mask)
 
 
-def traced_noise_net(unet: nn.Module, num_samples: int, horizon: int, action_dim: int, cond_dim: int) -> _Specialised:
+def traced_noise_net(unet: nn.Module, num_samples: int, horizon: int, action_dim: int, cond_dim: int) -> Specialised:
     """``ConditionalUnet1D`` as ``f(sample, timestep, global_cond)``, traced for one shape
     (a 0-dim int64 timestep, as the scheduler gives)."""
     p = next(unet.parameters())
     ex = (torch.zeros(num_samples, horizon, action_dim, dtype=p.dtype, device=p.device),
           torch.tensor(0, dtype=torch.long, device=p.device),
           torch.zeros(num_samples, cond_dim, dtype=p.dtype, device=p.device))
-    return _Specialised(_UnetCall(copy.deepcopy(unet)), ex,
+    return Specialised(_UnetCall(copy.deepcopy(unet)), ex,
                         lambda sample, timestep, cond: unet(sample, timestep, global_cond=cond))
 
 
-def traced_frame_encoder(vision_encoder: nn.Module, image_size: int, channels_last: bool = False) -> _Specialised:
+def traced_frame_encoder(vision_encoder: nn.Module, image_size: int, channels_last: bool = False) -> Specialised:
     """``vision_encoder.encode_obs_frames`` traced for one frame (1, 3, H, W).
 
     ``channels_last=True`` stores the convolution weights and activations NHWC, the layout
@@ -120,11 +98,11 @@ def traced_frame_encoder(vision_encoder: nn.Module, image_size: int, channels_la
     p = next(vision_encoder.parameters())
     fmt = torch.channels_last if channels_last else torch.contiguous_format
     ex = (torch.zeros(1, 3, image_size, image_size, dtype=p.dtype, device=p.device),)
-    return _Specialised(_EncodeFrames(_explicit_swish(copy.deepcopy(vision_encoder)), fmt), ex,
+    return Specialised(_EncodeFrames(_explicit_swish(copy.deepcopy(vision_encoder)), fmt), ex,
                         vision_encoder.encode_obs_frames)
 
 
-def traced_fuse(vision_encoder: nn.Module) -> _Specialised:
+def traced_fuse(vision_encoder: nn.Module) -> Specialised:
     """``vision_encoder.fuse`` (the 4-layer transformer over the context tokens) traced for one
     goal-masked context (1, C+1, D) + (1, 1, D); bit-identical, ~1.6 -> 1.0 ms full size."""
     p = next(vision_encoder.parameters())
@@ -132,7 +110,7 @@ def traced_fuse(vision_encoder: nn.Module) -> _Specialised:
     ex = (torch.zeros(1, c + 1, d, dtype=p.dtype, device=p.device),
           torch.zeros(1, 1, d, dtype=p.dtype, device=p.device),
           torch.ones(1, dtype=torch.long, device=p.device))
-    return _Specialised(_Fuse(copy.deepcopy(vision_encoder)), ex, vision_encoder.fuse)
+    return Specialised(_Fuse(copy.deepcopy(vision_encoder)), ex, vision_encoder.fuse)
 
 
 class NoMaDEngine:
@@ -167,8 +145,6 @@ def make_engine(model: nn.Module, name: str = "fast", num_samples: int = 8, hori
                 action_dim: int = 2, image_size: int = 96) -> NoMaDEngine:
     """Build engine ``name`` (one of :data:`ENGINES`) for an eval-mode NoMaD."""
     if name not in ENGINES:
-        from odg.errors import OdgError
-
         raise OdgError(f"policy.engine={name!r}: choose one of {', '.join(ENGINES)}")
     model = model.eval()
     if name == "eager":
@@ -178,7 +154,5 @@ def make_engine(model: nn.Module, name: str = "fast", num_samples: int = 8, hori
     if name == "exact":
         unet = traced_noise_net(model.noise_pred_net, num_samples, horizon, action_dim, ve.obs_encoding_size)
     else:
-        from odg.policy.fast_unet import GemmUnet1D
-
         unet = GemmUnet1D(model.noise_pred_net, num_samples=num_samples, horizon=horizon)
     return NoMaDEngine(model, unet, encoder, traced_fuse(ve))

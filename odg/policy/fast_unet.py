@@ -24,7 +24,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from odg.policy.engine import trace_frozen
+from odg.policy.tracing import trace_frozen
 from odg.policy.unet1d import ConditionalResidualBlock1D, ConditionalUnet1D, Conv1dBlock
 
 __all__ = ["GemmUnet1D"]

@@ -1,8 +1,8 @@
 """Tables with uncertainty: per-method ``mean [lo, hi]`` and paired comparisons (Markdown, LaTeX).
 
-Built on :mod:`odg.eval.stats` from a results frame. Scopes: ``all`` (every episode of the sweep)
+Built on :mod:`odg.analysis.stats` from a results frame. Scopes: ``all`` (every episode of the sweep)
 and, when the sweep has several envs, one per env — generated layouts pooled into their family
-(``procgen_0..29`` -> ``procgen``, :func:`odg.eval.stats.with_families`). Paired comparisons are
+(``procgen_0..29`` -> ``procgen``, :func:`odg.analysis.stats.with_families`). Paired comparisons are
 ``odg_full`` minus each other method over the same episodes. Pure functions returning strings.
 """
 
@@ -12,10 +12,10 @@ import math
 
 import pandas as pd
 
-from odg.eval import stats as S
-from odg.eval.results import METHOD_LATEX, METHOD_TEXT, ordered_envs
-from odg.eval.tables import METRICS as PAPER_METRICS
-from odg.eval.tables import env_title, latex_escape
+from odg.analysis import stats as S
+from odg.analysis.results import METHOD_LATEX, METHOD_TEXT, ordered_envs
+from odg.analysis.tables import METRICS as PAPER_METRICS
+from odg.analysis.tables import env_title, latex_escape
 
 DECIMALS = {label: dec for label, _, dec, _ in PAPER_METRICS}
 HIGHER_IS_BETTER = {label: hi for label, _, _, hi in PAPER_METRICS}

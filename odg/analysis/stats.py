@@ -1,6 +1,6 @@
 """Uncertainty of a sweep's results: bootstrap confidence intervals and paired comparisons.
 
-Pure numpy / scipy / pandas on the results frame (:func:`odg.eval.results.records_to_frame`,
+Pure numpy / scipy / pandas on the results frame (:func:`odg.analysis.results.records_to_frame`,
 ``results.csv``: one row per episode with ``method, env, path, seed, success, closeness_m,
 collided, spl, ...``).
 
@@ -32,7 +32,7 @@ from odg.errors import OdgError
 N_RESAMPLES = 10_000
 RNG_SEED = 0
 LEVEL = 0.95
-#: (label, source column) of the metrics with CIs; decimals and direction as odg.eval.tables
+#: (label, source column) of the metrics with CIs; decimals and direction as odg.analysis.tables
 METRICS: tuple[tuple[str, str], ...] = (("SR", "success"), ("Clo.", "closeness_m"), ("CR", "collided"), ("SPL", "spl"))
 #: columns that identify one episode across methods (``env_seed`` only when present)
 MATCH_KEYS: tuple[str, ...] = ("env", "env_seed", "path", "seed", "condition")
@@ -134,7 +134,7 @@ def with_families(df: pd.DataFrame) -> pd.DataFrame:
 
 def method_estimates(df: pd.DataFrame, **kw) -> dict[str, dict[str, Estimate]]:
     """``{method: {metric label: Estimate}}`` over all rows of ``df`` (paper method order)."""
-    from odg.eval.results import ordered_methods
+    from odg.analysis.results import ordered_methods
 
     return {m: {label: bootstrap_ci(df.loc[df["method"] == m, src], **kw) for label, src in METRICS}
             for m in ordered_methods(df["method"].unique())}
@@ -179,7 +179,7 @@ def paired_comparison(df: pd.DataFrame, other: str, metric: str, reference: str 
 def paired_comparisons(df: pd.DataFrame, reference: str = REFERENCE, **kw) -> list[PairedComparison]:
     """:func:`paired_comparison` of ``reference`` against every other method, every metric
     (empty if ``reference`` is absent)."""
-    from odg.eval.results import ordered_methods
+    from odg.analysis.results import ordered_methods
 
     if reference not in set(df["method"]):
         return []

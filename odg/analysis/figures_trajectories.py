@@ -3,7 +3,7 @@
 Everything is drawn on :class:`matplotlib.figure.Figure` objects with an Agg canvas attached, so
 no pyplot state or interactive backend is involved (``fig.savefig(path)`` works headless).
 
-Records are the ``episode.json`` dicts (see :func:`odg.eval.results.collect_records`); used keys:
+Records are the ``episode.json`` dicts (see :func:`odg.analysis.results.collect_records`); used keys:
 ``method, env, path, seed, trajectory [[x, y, yaw], ...], planned_path [[x, y], ...],
 breakpoints [int, ...], start [x, y, yaw], goal [x, y], post_map_obstacles [[[x, y], ...], ...],
 success, closeness_m, path_length_m, collisions, spl`` and, for a replanning method,
@@ -23,7 +23,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Polygon
 
-from odg.eval.results import METHOD_TEXT, ordered_methods
+from odg.analysis.results import METHOD_TEXT, ordered_methods
 
 #: Fixed method colours (paper Fig. 6): NoMaD pink, NaviDiffusor blue, ablation orange, full red.
 METHOD_COLORS: dict[str, str] = {

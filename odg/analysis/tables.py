@@ -1,6 +1,6 @@
 """Paper Tables 1 and 2 (per-env, per-path SR / Clo. / CR / SPL) from a results DataFrame.
 
-Input: the frame of :func:`odg.eval.results.records_to_frame` / ``results.csv`` (one row per
+Input: the frame of :func:`odg.analysis.results.records_to_frame` / ``results.csv`` (one row per
 episode, columns ``method, env, path, seed, success, closeness_m, collided, spl, ...``).
 Each cell is the mean over the runs (seeds) of one method on one path. Best value per
 path--metric in bold (max SR / SPL, min Clo. / CR), ties (on the displayed, rounded value) all
@@ -13,7 +13,7 @@ import math
 
 import pandas as pd
 
-from odg.eval.results import METHOD_LATEX, METHOD_TEXT, ordered_envs, ordered_methods
+from odg.analysis.results import METHOD_LATEX, METHOD_TEXT, ordered_envs, ordered_methods
 
 #: (column label, source column, decimals, higher is better)
 METRICS: tuple[tuple[str, str, int, bool], ...] = (
