@@ -5,6 +5,7 @@ defaults:
   - guidance: none            # set by the method
   - selector: none            # set by the method
   - replanner: none           # set by the method: none = plan once (the paper), onboard = replan
+  - execution: sample0        # set by the method: how samples and d̂_trav become the PD waypoint
   - method: odg_full
   - policy: nomad_sim
   - robot: turtlebot4

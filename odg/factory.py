@@ -30,6 +30,7 @@ class Parts:
     camera: Any
     settings: Any
     replanner: Any = None  # None: plan once (the paper)
+    execution: Any = None  # None: NoMaD's sample 0
 
 
 def instantiate_part(node: DictConfig, group: str) -> Any:
@@ -69,6 +70,7 @@ def build_parts(cfg: DictConfig) -> Parts:
         camera=instantiate_part(cfg.camera, "camera"),
         settings=settings,
         replanner=None if cfg.get("replanner") is None else instantiate_part(cfg.replanner, "replanner"),
+        execution=None if cfg.get("execution") is None else instantiate_part(cfg.execution, "execution"),
     )
 
 

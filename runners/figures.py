@@ -3,7 +3,9 @@
     python runners/figures.py multirun/paper [--out DIR]
 
 Writes ``fig6_<env>_path<k>.png`` (trajectories of all methods and seeds on the overhead grid)
-for every env/path in the sweep; the map comes from an episode's ``map.npz`` of that env.
+for every env/path in the sweep; the map comes from an episode's ``map.npz`` of that env; and
+``fig5_guidance_samples.png`` / ``fig7_selection.png``, replayed from an odg_noca / odg_full
+episode's per-step log (a figure that cannot be drawn is named in one ``warning:`` line on stderr).
 Figures are produced by the functions in :data:`FIGURES` (each ``fn(ctx) -> list[Path]``).
 """
 
@@ -72,12 +74,34 @@ def fig6_trajectories(ctx: SweepContext) -> list[Path]:
 # ---------------------------------------------------------------------------------------------
 # Figure functions, each ``fn(ctx: SweepContext) -> list[Path]``; main() runs them in order.
 # ---------------------------------------------------------------------------------------------
+def _has_log(rec: dict) -> bool:
+    """Whether ``rec`` carries a per-step log of at least one control step (what Figs. 5/7 replay)."""
+    log = rec.get("log")
+    return isinstance(log, dict) and len(log.get("d_hat") or ()) > 0
+
+
 def _pick(ctx: SweepContext, method: str, env_pref: tuple[str, ...]) -> dict | None:
     for env in env_pref:
-        recs = [r for r in ctx.records if r.get("method") == method and r.get("env") == env and r.get("log")]
+        recs = [r for r in ctx.records if r.get("method") == method and r.get("env") == env and _has_log(r)]
         if recs:
             return sorted(recs, key=lambda r: (r["path"], r["seed"]))[0]
     return None
+
+
+def _skipped(fig: str, ctx: SweepContext, methods: tuple[str, ...], envs: tuple[str, ...]) -> list[Path]:
+    """Say in one line (stderr) why figure ``fig`` was not drawn; nothing is written."""
+    names, where = "/".join(methods), "/".join(envs)
+    have = [r for r in ctx.records if r.get("method") in methods]
+    in_env = [r for r in have if r.get("env") in envs]
+    if not have:
+        why = f"the sweep has no {names} episode"
+    elif not in_env:
+        why = f"the sweep has no {names} episode in env {where}"
+    else:
+        why = (f"none of the {len(in_env)} {names} episode record(s) in env {where} has a per-step log "
+               f"(a non-empty \"log\" in episode.json); rerun those episodes with the current run.py")
+    print(f"warning: {fig} skipped: {why}", file=sys.stderr)
+    return []
 
 
 def fig5_guidance_samples(ctx: SweepContext) -> list[Path]:
@@ -86,7 +110,7 @@ def fig5_guidance_samples(ctx: SweepContext) -> list[Path]:
 
     rec = _pick(ctx, "odg_noca", ("noobs", "randobs")) or _pick(ctx, "odg_full", ("noobs", "randobs"))
     if rec is None:
-        return []
+        return _skipped("fig5", ctx, ("odg_noca", "odg_full"), ("noobs", "randobs"))
     out = ctx.out_dir / "fig5_guidance_samples.png"
     fig5_from_record(rec).savefig(out, dpi=130)
     return [out]
@@ -97,8 +121,11 @@ def fig7_selection_case(ctx: SweepContext) -> list[Path]:
     from odg.eval.replay import fig7_from_record
 
     rec = _pick(ctx, "odg_full", ("randobs", "noobs"))
-    fig = fig7_from_record(rec) if rec is not None else None
-    if fig is None:
+    if rec is None:
+        return _skipped("fig7", ctx, ("odg_full",), ("randobs", "noobs"))
+    fig = fig7_from_record(rec)
+    if fig is None:  # not reached: _pick only returns records with logged steps
+        print("warning: fig7 skipped: the picked record's per-step log has no steps", file=sys.stderr)
         return []
     out = ctx.out_dir / "fig7_selection.png"
     fig.savefig(out, dpi=130)

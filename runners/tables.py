@@ -1,7 +1,8 @@
 """Paper Tables 1 and 2 from a sweep directory (and tables with confidence intervals).
 
-    python runners/tables.py multirun/paper [--out DIR]
+    python runners/tables.py multirun/paper [--out DIR] [--archive]
     python runners/tables.py multirun/procgen --ci     # force the CI tables (--no-ci: never)
+    python runners/tables.py docs/results/procgen/records.jsonl.gz   # every table from an archive
 
 (Re)writes ``<sweep_dir>/results.csv`` from the complete ``episode.json`` records below the sweep
 dir, then writes ``table_<env>.md`` / ``table_<env>.tex`` per env (``noobs`` -> Table 1,
@@ -12,8 +13,13 @@ into one table per family (``table_procgen.*``).
 With ``--ci``, or by default when every (method, env, path) cell holds n >= 5 episodes, it also
 writes ``table_ci.md/.tex`` (per method ``mean [95 % bootstrap CI]`` of SR, Clo., CR, SPL over
 all episodes, and per env when there are several) and ``table_paired.md/.tex`` (``odg_full``
-minus each other method over the same episodes: paired-bootstrap CI and Wilcoxon p); see
-``odg/analysis/stats.py``.
+minus each other method over the same episodes: cluster-bootstrap CI, exact McNemar /
+permutation p and Holm-adjusted p); CIs resample layouts (or (env, path) scenes), not episodes;
+see ``odg/analysis/stats.py`` and ``odg/analysis/pvalues.py``.
+
+The input may be a records archive (``records.jsonl.gz``, ``odg/analysis/archive.py``) instead of
+a sweep dir: outputs then go next to it. ``--archive`` (on a sweep dir) also writes
+``records.jsonl.gz`` next to the tables, from which this runner rebuilds every table.
 """
 
 from __future__ import annotations
@@ -31,10 +37,13 @@ AUTO_CI_N = 5  # the CI tables are written by default from this many episodes pe
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("sweep_dir", type=Path, help="multirun sweep directory holding episode dirs")
+    ap.add_argument("sweep_dir", type=Path,
+                    help="multirun sweep directory holding episode dirs, or its records.jsonl.gz archive")
     ap.add_argument("--out", type=Path, default=None, help="output dir (default: the sweep dir)")
     ap.add_argument("--ci", action=argparse.BooleanOptionalAction, default=None,
                     help=f"write the confidence-interval and paired tables (default: when n >= {AUTO_CI_N} per cell)")
+    ap.add_argument("--archive", action="store_true",
+                    help="also write records.jsonl.gz (all records, per-step log dropped) next to the tables")
     ap.add_argument("--wandb", action="store_true",
                     help="also log results.csv as a wandb table (offline unless WANDB_MODE=online)")
     args = ap.parse_args(argv)
@@ -43,8 +52,9 @@ def main(argv=None) -> int:
         from odg.analysis.stats import min_cell_count, with_families
         from odg.analysis.tables import all_tables, summary_text
 
-        sweep = args.sweep_dir
-        records = load_sweep_records(sweep)
+        records = load_sweep_records(args.sweep_dir)
+        from_archive = args.sweep_dir.is_file()
+        sweep = args.sweep_dir.parent if from_archive else args.sweep_dir
         csv = write_results_csv(sweep, records)
         df = records_to_frame(records)
         pooled = with_families(df).drop(columns="layout")  # procgen_0..29 -> procgen; noobs stays
@@ -60,6 +70,12 @@ def main(argv=None) -> int:
         n_cell = min_cell_count(df)
         if args.ci or (args.ci is None and n_cell >= AUTO_CI_N):
             _write_ci_tables(records_to_frame(records, with_env_seed=True), out)
+        if args.archive and from_archive:
+            print("[tables] the input is an archive already: --archive ignored")
+        elif args.archive:
+            from odg.analysis.archive import ARCHIVE_NAME, write_archive
+
+            print(f"[tables] records archive -> {write_archive(records, out / ARCHIVE_NAME, root=sweep)}")
         print(f"[tables] {len(df)} episodes -> {csv}; tables and summary.txt in {out}")
         if args.wandb:
             _log_wandb(df, sweep)

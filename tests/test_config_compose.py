@@ -13,17 +13,20 @@ from odg.factory import build_parts
 
 ROOT = Path(__file__).resolve().parents[1]
 CONF = ROOT / "conf"
-GROUPS = ("env", "method", "guidance", "selector", "replanner", "policy", "robot", "camera", "mapper", "planner",
-          "segmenter", "logger", "episode")
+GROUPS = ("env", "method", "guidance", "selector", "replanner", "execution", "policy", "robot", "camera", "mapper",
+          "planner", "segmenter", "logger", "episode")
 
+TRAV = "odg.selection.traversability.TraversabilitySelector"
+PASS = "odg.selection.passthrough.PassThroughSelector"
+DIRECTION = "odg.guidance.direction.DirectionGuidance"
+#: method -> (guidance, selector, (executed sample, heading) of conf/execution)
 METHODS = {
-    "nomad": ("odg.guidance.base.NoGuidance", "odg.selection.passthrough.PassThroughSelector"),
-    "navidiffusor": ("odg.guidance.goal.GoalGuidance", "odg.selection.passthrough.PassThroughSelector"),
-    "odg_noca": ("odg.guidance.direction.DirectionGuidance", "odg.selection.passthrough.PassThroughSelector"),
-    "odg_full": ("odg.guidance.direction.DirectionGuidance",
-                 "odg.selection.traversability.TraversabilitySelector"),
-    "odg_replan": ("odg.guidance.direction.DirectionGuidance",  # odg_full + replanning (beyond the paper)
-                   "odg.selection.traversability.TraversabilitySelector"),
+    "nomad": ("odg.guidance.base.NoGuidance", PASS, ("first", "sample")),
+    "navidiffusor": ("odg.guidance.goal.GoalGuidance", PASS, ("first", "sample")),
+    "odg_noca": (DIRECTION, PASS, ("first", "sample")),
+    "odg_full": (DIRECTION, TRAV, ("aligned", "selected")),  # d̂_trav to guidance and controller (§3.3.2)
+    "odg_full_guidance_only": (DIRECTION, TRAV, ("first", "sample")),  # the earlier reading of §3.3.2
+    "odg_replan": (DIRECTION, TRAV, ("aligned", "selected")),  # odg_full + replanning (beyond the paper)
 }
 
 
@@ -71,9 +74,10 @@ def test_sweep_composes(sweep):
 @pytest.mark.parametrize("method", sorted(METHODS))
 def test_method_table_and_parts(method):
     cfg = _compose(f"method={method}")
-    g, s = METHODS[method]
+    g, s, (sample, heading) = METHODS[method]
     assert cfg.guidance._target_ == g
     assert cfg.selector._target_ == s
+    assert (cfg.execution.sample, cfg.execution.heading) == (sample, heading)
     parts = build_parts(cfg)
     assert f"{type(parts.guidance).__module__}.{type(parts.guidance).__name__}" == g
     assert f"{type(parts.selector).__module__}.{type(parts.selector).__name__}" == s

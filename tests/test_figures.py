@@ -110,6 +110,39 @@ def test_figures_runner(sweep):
         for p in (1, 2):
             f = sweep / f"fig6_{env}_path{p}.png"
             assert f.is_file() and f.stat().st_size > 5000, f
+    # the hand-made records have no per-step log: Figs. 5 and 7 are skipped, each said in one line
+    assert not (sweep / "fig5_guidance_samples.png").exists() and not (sweep / "fig7_selection.png").exists()
+    warn = [ln for ln in r.stderr.splitlines() if ln.startswith("warning: fig")]
+    assert warn == [
+        'warning: fig5 skipped: none of the 16 odg_noca/odg_full episode record(s) in env noobs/randobs has a '
+        'per-step log (a non-empty "log" in episode.json); rerun those episodes with the current run.py',
+        'warning: fig7 skipped: none of the 8 odg_full episode record(s) in env randobs/noobs has a '
+        'per-step log (a non-empty "log" in episode.json); rerun those episodes with the current run.py',
+    ], r.stderr
+    assert r.stdout.count("[figures] ") == 4  # the four fig6 files, nothing claimed for 5 and 7
+
+
+def _one_episode_sweep(d: Path, rec: dict) -> Path:
+    (d / "job0").mkdir(parents=True)
+    (d / "job0" / "episode.json").write_text(json.dumps(rec))
+    _grid().save_npz(d / "job0" / "map.npz")
+    return d
+
+
+def test_figures_runner_names_why_fig5_and_fig7_are_missing(tmp_path):
+    r = _run("figures.py", _one_episode_sweep(tmp_path / "nomad_only", _episode("nomad", "noobs", 1, 0)))
+    assert r.returncode == 0, r.stderr
+    assert "warning: fig5 skipped: the sweep has no odg_noca/odg_full episode\n" in r.stderr
+    assert "warning: fig7 skipped: the sweep has no odg_full episode\n" in r.stderr
+    r = _run("figures.py", _one_episode_sweep(tmp_path / "corridor", _episode("odg_full", "corridor", 1, 0)))
+    assert "warning: fig7 skipped: the sweep has no odg_full episode in env randobs/noobs\n" in r.stderr
+    # a log of zero steps is no log: nothing to replay (it used to crash Fig. 5's replay)
+    rec = dict(_episode("odg_full", "randobs", 1, 0), log={"d_hat": [], "direction": []})
+    r = _run("figures.py", _one_episode_sweep(tmp_path / "empty_log", rec))
+    assert r.returncode == 0, r.stderr
+    assert [ln.split(":")[1] for ln in r.stderr.splitlines() if ln.startswith("warning: fig")] == \
+        [" fig5 skipped", " fig7 skipped"], r.stderr
+    assert "none of the 1 odg_full episode record(s) in env randobs/noobs has a per-step log" in r.stderr
 
 
 @pytest.mark.parametrize("script", ["tables.py", "figures.py"])

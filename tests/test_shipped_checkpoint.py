@@ -25,6 +25,10 @@ def test_inspect_reports_the_shipped_checkpoint():
     r = run_cli(["-m", "odg.policy.inspect", str(CKPT)])
     assert r.returncode == 0, r.stderr
     assert "param" in r.stdout.lower()
+    # the numbers it reports are the checkpoint's own: 489 keys, 9,606,371 parameters today
+    n_keys = len(load_state_dict_file(CKPT))
+    n_params = sum(p.numel() for p in load_nomad(CKPT).parameters())
+    assert f"OK (sidecar architecture), {n_keys} keys, {n_params:,} parameters" in r.stdout, r.stdout
 
 
 def test_default_run_uses_the_shipped_policy(tmp_path):
@@ -32,3 +36,28 @@ def test_default_run_uses_the_shipped_policy(tmp_path):
     assert r.returncode == 0, r.stderr
     assert "[episode] odg_full noobs path=1 seed=0" in r.stdout
     assert (tmp_path / "episode.json").exists() and (tmp_path / "trajectory.png").exists()
+
+
+def test_shipped_policy_explores_without_touching_anything(tmp_path):
+    """Behaviour, not format: unguided NoMaD (goal masked) with the shipped weights, 15 s in the
+    paper's noobs office from path 1's start, seed 0. Measured (seeds 0, 1, 2): it drives at full
+    speed (4.65 m path in 15 s) almost straight (4.58-4.60 m from the start) and never touches
+    anything (contact 0 s). Random weights of the same architecture: 4.05 m of path but ends
+    0.43 m from the start, in contact 1.13 s (7.6 %). Thresholds: half the measured distance and
+    straightness, contact under 5 % of the time."""
+    import json
+
+    import numpy as np
+
+    r = run_cli(["run.py", "method=nomad", "env=noobs", "path=1", "seed=0", "episode.time_budget_s=15", "plot=false",
+                 f"hydra.run.dir={tmp_path}"])
+    assert r.returncode == 0, r.stderr
+    rec = json.loads((tmp_path / "episode.json").read_text())
+    assert rec["config"]["policy"]["checkpoint"] == str(CKPT) and rec["method"] == "nomad"
+    assert rec["steps"] == 60 and rec["sim_time_s"] == 15.0
+    traj = np.asarray(rec["trajectory"])[:, :2]
+    path_m = float(np.hypot(*np.diff(traj, axis=0).T).sum())
+    away_m = float(np.hypot(*(traj[-1] - traj[0])))
+    assert path_m >= 2.3, f"the policy drove only {path_m:.2f} m in 15 s (measured 4.65 m)"
+    assert away_m >= 2.3 and away_m >= 0.5 * path_m, f"ended {away_m:.2f} m from the start after {path_m:.2f} m"
+    assert rec["contact_time_s"] / rec["sim_time_s"] < 0.05, rec["contact_time_s"]

@@ -1,8 +1,9 @@
-"""Bootstrap CIs, paired comparisons, Wilcoxon edge cases and the CI / paired tables."""
+"""Cluster-bootstrap CIs, exact paired p-values (hand-computed), Holm, and the CI / paired tables."""
 
 from __future__ import annotations
 
 import importlib.util
+import itertools
 import json
 import math
 from pathlib import Path
@@ -12,6 +13,7 @@ import pandas as pd
 import pytest
 
 from odg.errors import OdgError
+from odg.analysis import pvalues as PV
 from odg.analysis import stats as S
 from odg.analysis import tables_ci as TC
 from odg.analysis.results import records_to_frame
@@ -34,20 +36,44 @@ def test_bootstrap_covers_mean_shrinks_and_is_deterministic():
 
 def test_bootstrap_edge_cases():
     assert math.isnan(S.bootstrap_ci([]).mean) and S.bootstrap_ci([]).n == 0
-    assert S.bootstrap_ci([0.3]) == S.Estimate(0.3, 0.3, 0.3, 1)
+    assert S.bootstrap_ci([0.3]) == S.Estimate(0.3, 0.3, 0.3, 1, clusters=1)
     assert S.bootstrap_ci([1, 1, 1]).lo == 1.0
     e = S.bootstrap_ci([True, False, True, np.nan])  # booleans as 0/1, NaN dropped
-    assert e.n == 3 and e.mean == pytest.approx(2 / 3) and 0 <= e.lo <= e.hi <= 1
+    assert e.n == 3 and e.clusters == 3 and e.mean == pytest.approx(2 / 3) and 0 <= e.lo <= e.hi <= 1
 
 
-def test_wilcoxon_edge_cases():
-    assert S.wilcoxon_p([0, 0, 0]) == (1.0, "all differences zero")
-    p, note = S.wilcoxon_p([])
-    assert math.isnan(p) and note == "no pairs"
-    p, _ = S.wilcoxon_p([0.5, 0, 0, np.nan])  # one nonzero difference: nothing to conclude
-    assert 0 < p <= 1
-    p, note = S.wilcoxon_p(np.linspace(0.1, 1.0, 20))
-    assert p < 0.001 and note == ""
+def test_cluster_bootstrap_resamples_clusters_not_episodes():
+    rng = np.random.default_rng(3)
+    means = rng.normal(0.0, 1.0, 30)  # 30 layouts, each with 3 identical episodes
+    v, cl = np.repeat(means, 3), np.repeat([f"layout:{k}" for k in range(30)], 3)
+    by_cluster, by_episode = S.cluster_bootstrap(v, cl), S.bootstrap_ci(v)
+    on_means = S.bootstrap_ci(means)  # same rng draws: equal-size clusters = bootstrap of their means
+    assert (by_cluster.lo, by_cluster.hi) == pytest.approx((on_means.lo, on_means.hi))
+    assert by_cluster.n == 90 and by_cluster.clusters == 30 and by_episode.clusters == 90
+    assert (by_episode.hi - by_episode.lo) < 0.7 * (by_cluster.hi - by_cluster.lo)  # ~ 1/sqrt(3)
+    assert S.cluster_bootstrap(v, cl) == by_cluster  # fixed rng seed
+    one = S.cluster_bootstrap([0.1, 0.5, 0.9], ["a"] * 3)  # a single varying cluster: no interval
+    assert one.mean == pytest.approx(0.5) and math.isnan(one.lo) and one.clusters == 1
+    assert TC.fmt_estimate(one, 2) == "0.50 [n/a]"
+
+
+def test_cluster_labels():
+    df = pd.DataFrame({"method": "m", "env": ["procgen_3", "procgen_3", "procgen_4", "noobs", "noobs", "noobs"],
+                       "path": [1, 2, 1, 1, 1, 2], "seed": [0, 0, 0, 0, 1, 0]})
+    assert list(S.cluster_labels(df)) == ["layout:procgen_3", "layout:procgen_3", "layout:procgen_4",
+                                          "scene:noobs/1", "scene:noobs/1", "scene:noobs/2"]
+    fam = S.with_families(df)  # pooled frame: the layout column still tells layouts apart
+    assert list(S.cluster_labels(fam)) == list(S.cluster_labels(df))
+    seeded = df.assign(env="procgen", env_seed=pd.array([3, 3, 4, pd.NA, pd.NA, pd.NA], dtype="Int64"))
+    assert list(S.cluster_labels(seeded))[:3] == ["layout:procgen#3", "layout:procgen#3", "layout:procgen#4"]
+    lone = pd.DataFrame({"method": "m", "env": ["office_2"] * 2, "path": [1, 2], "seed": 0})
+    assert list(S.cluster_labels(lone)) == ["scene:office_2/1", "scene:office_2/2"]  # a single hand-made env
+    reseeded = df.assign(obstacles_reseeded=[False, False, False, True, True, False])
+    assert S.cluster_labels(reseeded).nunique() == 5  # the two reseeded noobs/1 episodes split
+    assert S.describe_clusters(["layout:a", "layout:b"]) == "2 layouts"
+    assert S.describe_clusters(["scene:noobs/1"]) == "1 (env, path) scene"
+    assert S.describe_clusters(["layout:a", "scene:x/1", "scene:x/2"]) == \
+        "3 clusters (1 layout, 2 (env, path) scenes)"
 
 
 def _frame(n_layouts=30, diff=0.5, noise=0.05, drop_one=True):
@@ -72,14 +98,90 @@ def test_paired_comparison_known_difference():
     c = S.paired_comparison(df, "nomad", "Clo.")
     assert c.n == 30 * 3 - 1  # the unmatched episode is left out
     assert c.diff.mean == pytest.approx(-0.5, abs=0.02) and c.diff.lo < -0.5 < c.diff.hi
-    assert c.diff.hi - c.diff.lo < 0.05 and c.p_value < 1e-6
+    assert c.diff.clusters == 30 and c.diff.hi - c.diff.lo < 0.05
+    # 3 pairs per generated layout: the test flips whole layouts; 2^30 patterns -> 10,000 random ones
+    # 2 x the one-sided (0 + 1) / (10,000 + 1): the smallest p 10,000 random sign patterns can give
+    assert c.test == "permutation over 30 layouts (10,000)" and c.p_value == pytest.approx(2 / 10_001)
     sr = S.paired_comparison(df, "nomad", "SR")
-    assert sr.diff.mean == 1.0 and sr.p_value < 1e-6
+    assert sr.diff.mean == 1.0 and sr.p_value == pytest.approx(2 / 10_001)
     cr = S.paired_comparison(df, "nomad", "CR")
     assert cr.diff.mean == 0.0 and cr.p_value == 1.0 and cr.note == "all differences zero"
     allc = S.paired_comparisons(df)
     assert {(x.other, x.metric) for x in allc} == {("nomad", m) for m, _ in S.METRICS}
+    assert [x.p_holm for x in allc] == pytest.approx(list(PV.holm([x.p_value for x in allc])))
     assert S.paired_comparisons(df[df.method != "odg_full"]) == []
+
+
+# --- exact p-values, checked against hand computation -------------------------------------------
+
+def test_mcnemar_exact_hand_computed():
+    five = PV.mcnemar_exact([1] * 5)  # 5 of 5 discordant pairs one way: 2 * (1/2)^5
+    assert five.p_value == pytest.approx(0.0625, abs=1e-12) and five.test == "McNemar exact (5/5 discordant)"
+    assert PV.mcnemar_exact([-1] * 6).p_value == pytest.approx(0.03125, abs=1e-12)  # 0 of 6: 2 / 64
+    seven = PV.mcnemar_exact([1] * 7 + [-1] * 3)  # 2 * (C(10,7)+C(10,8)+C(10,9)+C(10,10)) / 2^10 = 352/1024
+    assert seven.p_value == pytest.approx(0.34375, abs=1e-12)
+    assert 2 * sum(math.comb(10, k) for k in range(7, 11)) / 2 ** 10 == 0.34375
+    ties = PV.mcnemar_exact([1] * 7 + [-1] * 3 + [0] * 50)  # concordant pairs carry no information
+    assert ties.p_value == seven.p_value and ties.test == "McNemar exact (10/60 discordant)"
+    assert PV.mcnemar_exact([0, 0, 0]) == PV.TestResult(1.0, "McNemar exact (0/3 discordant)", "no discordant pairs")
+    assert math.isnan(PV.mcnemar_exact([]).p_value) and PV.mcnemar_exact([np.nan]).note == "no pairs"
+    with pytest.raises(ValueError):
+        PV.mcnemar_exact([0.5, 1.0])
+
+
+def _enumerated_p(d) -> float:
+    """Two-sided exact sign-flip p by brute force: share of the 2^n patterns with |sum| >= |observed|."""
+    obs = abs(sum(d))
+    sums = [abs(sum(s * x for s, x in zip(signs, d))) for signs in itertools.product((1, -1), repeat=len(d))]
+    return sum(v >= obs - 1e-12 for v in sums) / len(sums)
+
+
+def test_permutation_exact_hand_computed():
+    r = PV.permutation_mean([1, 2, 3])  # sign patterns with |sum| >= 6: +++ and --- -> 2/8
+    assert r.p_value == pytest.approx(0.25, abs=1e-12) and _enumerated_p([1, 2, 3]) == 0.25
+    assert r.test == "permutation (exact)" and r.note == ""
+    d = [0.5, -0.2, 1.0, 0.3, 0.8, 0.05]
+    assert PV.permutation_mean(d).p_value == pytest.approx(_enumerated_p(d), abs=1e-12) == 6 / 64
+    assert PV.permutation_mean(d + [0.0] * 20).p_value == PV.permutation_mean(d).p_value  # zeros dropped
+    assert PV.permutation_mean([0.4]).p_value == 1.0  # +-d: both patterns as extreme
+    assert PV.permutation_mean([0.0, 0.0]) == PV.TestResult(1.0, "permutation (exact)", "all differences zero")
+    big = np.random.default_rng(0).normal(0.3, 1.0, 40)  # 2^40 patterns: 10,000 random, seeded
+    r = PV.permutation_mean(big)
+    assert r.test == "permutation (10,000)" and r.p_value >= 2 / 10_001 and PV.permutation_mean(big) == r
+    assert PV.permutation_mean([1, 2, 3], over="3 layouts").test == "permutation over 3 layouts (exact)"
+
+
+def test_holm_known_values():
+    assert list(PV.holm([0.01, 0.04, 0.03])) == pytest.approx([0.03, 0.06, 0.06])
+    out = PV.holm([0.01, np.nan, 0.04, 0.03])  # NaN (no pairs) is not part of the family
+    assert math.isnan(out[1]) and list(out[[0, 2, 3]]) == pytest.approx([0.03, 0.06, 0.06])
+
+
+def _noobs_pairs(full_cr, other_cr, method="odg_noca"):
+    """odg_full and ``method`` on noobs, paths 1-3 x 10 seeds, collided flags as given (30 each)."""
+    rows = []
+    for m, cr in (("odg_full", full_cr), (method, other_cr)):
+        for i, c in enumerate(cr):
+            rows.append(dict(method=m, env="noobs", path=1 + i // 10, seed=i % 10, success=True, closeness_m=0.2,
+                             collided=bool(c), collisions=int(c), spl=0.9, path_length_m=5.0,
+                             shortest_path_m=4.5, steps=80, sim_time_s=20.0, wall_time_s=5.0))
+    return records_to_frame(rows)
+
+
+def test_binary_metric_uses_mcnemar_on_episode_pairs():
+    """The README's 'selector lowers CR' case: 5 discordant pairs, all one way -> exact p = 0.0625."""
+    other = [1] * 5 + [0] * 25
+    df = _noobs_pairs([0] * 30, other)
+    c = S.paired_comparison(df, "odg_noca", "CR")
+    assert c.p_value == pytest.approx(0.0625) and c.test == "McNemar exact (5/30 discordant)"
+    assert c.diff.mean == pytest.approx(-5 / 30) and c.diff.clusters == 3  # CI over 3 (env, path) scenes
+    assert S.paired_comparison(df, "odg_noca", "SR").note == "no discordant pairs"
+    assert S.paired_comparison(df, "odg_noca", "Clo.").note == "all differences zero"
+    mixed = _noobs_pairs([0] * 27 + [1] * 3, [1] * 7 + [0] * 23)  # 7 vs 3 discordant
+    assert S.paired_comparison(mixed, "odg_noca", "CR").p_value == pytest.approx(0.34375)
+    tab = TC.paired_markdown(df)
+    assert "| ODG-NoMaD w/o coll. avoid. | CR ↓ | 30 | 3 | -0.17 [" in tab
+    assert "| 0.062 | 0.250 | McNemar exact (5/30 discordant) |" in tab  # Holm over 4 tests: 4 x 0.0625
 
 
 def test_matching_uses_env_seed_and_rejects_ambiguous_keys():
@@ -104,18 +206,24 @@ def test_env_families():
 def test_ci_and_paired_tables_text():
     df = _frame()
     md = TC.ci_markdown(df)
-    assert "| Method | n | SR ↑ | Clo. ↓ | CR ↓ | SPL ↑ |" in md
-    assert "| ODG-NoMaD (full) | 90 | 1.00 [1.00, 1.00] |" in md and "| NoMaD (exploration) | 89 | 0.00" in md
+    assert "| Method | n | clusters | SR ↑ | Clo. ↓ | CR ↓ | SPL ↑ |" in md
+    assert "| ODG-NoMaD (full) | 90 | 30 | 1.00 [1.00, 1.00] |" in md and "| NoMaD (exploration) | 89 | 30 | 0.00" in md
     assert "all episodes (179 episodes, 30 layouts)" in md
-    full = S.bootstrap_ci(df.loc[df.method == "odg_full", "closeness_m"])
+    assert "CIs: 95 % percentile bootstrap over 30 layouts (89–90 episodes) per method." in md
+    cl = S.cluster_labels(df)
+    full = S.cluster_bootstrap(df.loc[df.method == "odg_full", "closeness_m"], cl[df.method == "odg_full"])
     assert TC.fmt_estimate(full, 3) in md and "[" in TC.fmt_estimate(full, 3)
     pmd = TC.paired_markdown(df)
-    assert "| NoMaD (exploration) | 89 | +1.00 [+1.00, +1.00] | <0.001 |" in pmd
-    assert "1.000*" in pmd  # CR: all differences zero
+    assert "| ODG-NoMaD (full) vs | metric | pairs | clusters | Δ [95 % CI] | p | p (Holm) | test |" in pmd
+    assert ("| NoMaD (exploration) | SR ↑ | 89 | 30 | +1.00 [+1.00, +1.00] | <0.001 | <0.001 | "
+            "permutation over 30 layouts (10,000) |") in pmd
+    assert "| 1.000* | 1.000 | permutation over 30 layouts (exact) |" in pmd  # CR: all differences zero
+    assert "Holm over the 4 tests of this table (1 comparison × 4 metrics)" in pmd
     tex = TC.ci_latex(df) + TC.paired_latex(df)
-    for tok in (r"\label{tab:ci_all}", r"\label{tab:paired_all}", r"\toprule", r"\bottomrule", "$<$0.001"):
+    for tok in (r"\label{tab:ci_all}", r"\label{tab:paired_all}", r"\toprule", r"\bottomrule", "$<$0.001",
+                r"$p_\mathrm{Holm}$", "permutation over 30 layouts (10,000)", r"over 30 layouts (89--90 episodes)"):
         assert tok in tex
-    assert "**" not in tex
+    assert "**" not in tex and "Δ" not in tex and "×" not in tex
     # several envs: one scope per env (procgen pooled) besides "all"
     two = pd.concat([df, df.assign(env="noobs", path=df["path"], seed=df["env"].str.split("_").str[1].astype(int))])
     assert list(TC.scopes(two)) == ["all", "noobs", "procgen"]

@@ -1,15 +1,25 @@
-"""Data generation and a few training steps on a tiny dataset: export loads strictly, resume works."""
+"""Data generation and training on a tiny dataset: the data keeps its clearance, samples are the
+true future motion, the loss falls, export loads strictly, and resuming equals training in one go."""
 
 from __future__ import annotations
 
-import numpy as np
-import pytest
+import shutil
 
+import numpy as np
+import pandas as pd
+import pytest
+import torch
+
+from odg.policy.actions import to_positions
 from odg.policy.checkpoint import load_nomad, read_sidecar
 from odg.policy.datagen import DataGenConfig, record_room
 from odg.policy.dataset import SampleSpec, TrajectoryDataset, normalize_images
 from odg.policy.train import TrainConfig, train
 from odg.sim.procgen import SEED_OFFSETS, generate_office
+from odg.sim.world import RobotSpec
+
+ARCH = {"width_coefficient": 0.1, "depth_coefficient": 0.1, "mha_num_attention_layers": 1}
+QUIET = dict(log=lambda *_: None)
 
 
 @pytest.fixture(scope="module")
@@ -21,6 +31,27 @@ def tiny_dataset(tmp_path_factory):
     return path, cat
 
 
+def true_clearance(layout, xy: np.ndarray) -> np.ndarray:
+    """Distance (m) of each point to the nearest wall or furniture footprint of the TRUE scene
+    (exact polygons, not the raster the generator checks against); negative inside a footprint."""
+    from shapely.geometry import Point, Polygon
+
+    W, D = layout.room.size
+    polys = [Polygon(o.footprint()) for o in layout.furniture]
+    out = []
+    for x, y in xy:
+        p = Point(float(x), float(y))
+        d = min(x, y, W - x, D - y)  # walls: the room's inner faces
+        for q in polys:
+            d = min(d, -q.exterior.distance(p) if q.contains(p) else q.distance(p))
+        out.append(d)
+    return np.array(out)
+
+
+def traj_starts(traj_ids: np.ndarray) -> np.ndarray:
+    return np.r_[0, np.flatnonzero(np.diff(traj_ids)) + 1]
+
+
 def test_recorded_trajectories_are_smooth_and_collision_free(tiny_dataset):
     _, d = tiny_dataset
     assert d["frames"].shape[1:] == (96, 96, 3) and d["frames"].dtype == np.uint8
@@ -29,27 +60,114 @@ def test_recorded_trajectories_are_smooth_and_collision_free(tiny_dataset):
         step = np.linalg.norm(np.diff(p[:, :2], axis=0), axis=1)
         assert step.max() <= 0.31 / 4 + 1e-6  # never faster than max_v at 4 Hz
     assert d["frames"].std() > 10  # real rendered images, not blanks
+    for s in (0, 1):  # the rendered data too keeps the clearance (see the next test)
+        sel = d["traj_ids"] // 100 == s
+        assert true_clearance(generate_office(s, split="train"), d["poses"][sel, :2]).min() >= 0.19
+
+
+def test_generator_keeps_its_clearance_on_the_true_scene(monkeypatch):
+    """Long trajectories in 8 rooms (rendering stubbed out, the driving is unchanged): every
+    recorded pose keeps the robot (radius 0.17) at least robot.radius + 0.02 = 0.19 m from any
+    wall or furniture of the true geometry (datagen ends a trajectory below that on its raster),
+    and every trajectory starts at least ``clearance`` (0.3 m, less half a 5 cm cell) from it.
+    Measured over 30 rooms x 2 x 240 steps: min 0.230 m over all poses, 0.305 m at the starts."""
+    import odg.policy.datagen as dg
+
+    class _Frame:
+        rgb = np.zeros((4, 4, 3), np.uint8)
+
+    monkeypatch.setattr(dg.World, "onboard_frame", lambda self: _Frame())
+    monkeypatch.setattr(dg, "resize_frame", lambda rgb: np.zeros((96, 96, 3), np.uint8))
+    cfg = DataGenConfig(trajs_per_room=2, max_steps_per_traj=240)
+    radius = RobotSpec().radius
+    n_poses = 0
+    for s in range(8):
+        d = dg.record_room(s, cfg)
+        layout = generate_office(s, split="train")
+        clear = true_clearance(layout, d["poses"][:, :2])
+        assert len(np.unique(d["traj_ids"])) == 2, f"room {s}: a trajectory is missing"
+        assert clear.min() >= radius + 0.02, f"room {s}: a pose {clear.min():.3f} m from an obstacle"
+        assert clear[traj_starts(d["traj_ids"])].min() >= cfg.clearance - 0.025, f"room {s}: start too close"
+        n_poses += len(clear)
+    assert n_poses > 8 * 2 * 150  # the trajectories really drove (3,761 of 3,840 steps measured)
 
 
 def test_samples_follow_nomad_conventions(tiny_dataset):
     _, d = tiny_dataset
-    ds = TrajectoryDataset(d["frames"], d["poses"], d["traj_ids"], SampleSpec())
-    assert len(ds) > 0
-    b = ds.batch(np.arange(min(8, len(ds))), np.random.default_rng(0))
+    spec = SampleSpec()
+    ds = TrajectoryDataset(d["frames"], d["poses"], d["traj_ids"], spec)
+    # each trajectory of 24 steps gives 24 - context 3 - horizon 8 = 13 samples
+    assert len(ds) == 2 * (24 - spec.context_size - spec.horizon)
+    rows = np.arange(len(ds))
+    b = ds.batch(rows, np.random.default_rng(0))
     assert b["obs"].shape[1:] == (4, 96, 96, 3) and b["actions"].shape[1:] == (8, 2)
     obs = normalize_images(b["obs"])
     assert obs.shape[1:] == (12, 96, 96)
-    # forward driving: normalised x deltas above the midpoint (x delta > 1.25 units is forward at speed)
-    assert float(b["actions"][..., 0].mean()) > -1.0
+    # the context frames are the frames t-3..t and the goal is the frame `distance` steps ahead
+    t = ds.index[rows]
+    assert torch.equal(b["obs"][:, -1], torch.from_numpy(d["frames"][t]))
+    assert torch.equal(b["obs"][:, 0], torch.from_numpy(d["frames"][t - 3]))
+    pos = b["action_mask"].numpy() > 0
+    goal_idx = t[pos] + b["distance"].numpy()[pos].astype(int)
+    assert torch.equal(b["goal"][pos], torch.from_numpy(d["frames"][goal_idx]))
+    # actions are the true next 8 positions in the robot frame at t (Eq. 3/4 back to metres)
+    p = d["poses"].astype(np.float64)
+    fut = p[t[:, None] + np.arange(1, 9)]
+    dx, dy = fut[..., 0] - p[t, 0:1], fut[..., 1] - p[t, 1:2]
+    c, s = np.cos(p[t, 2:3]), np.sin(p[t, 2:3])
+    want = np.stack([c * dx + s * dy, -s * dx + c * dy], -1)
+    got = to_positions(b["actions"].numpy().astype(np.float64)) * spec.metres_per_unit
+    np.testing.assert_allclose(got, want, atol=1e-5)
+    # forward driving: the mean per-step x delta is a clear fraction of max_v / rate (= 1 unit);
+    # measured 0.84 units forward and -0.04 sideways here; a sign or frame error gives <= 0
+    deltas = np.diff(np.concatenate([np.zeros_like(got[:, :1]), got], 1), axis=1) / spec.metres_per_unit
+    assert deltas[..., 0].mean() > 0.3 and abs(deltas[..., 1].mean()) < 0.3
     assert set(np.unique(b["goal_mask"].numpy())) <= {0, 1}
+
+
+def test_loss_falls_in_a_short_training_run(tiny_dataset, tmp_path):
+    """30 steps of a tiny model (lr 1e-3, batch 8, seed 0, ~13 s): the training ε-MSE falls from
+    1.18 (mean of steps 1-5) to 0.34 (steps 26-30), ratio 0.29, and the EMA validation loss on its
+    fixed batches from 0.70 (step 10) to 0.31 (step 30), ratio 0.44 (measured). Thresholds: ratio
+    < 0.5 and < 0.7."""
+    path, _ = tiny_dataset
+    cfg = TrainConfig(dataset=str(path), out_dir=str(tmp_path / "run"), export=str(tmp_path / "sim.pth"), arch=ARCH,
+                      steps=30, batch_size=8, lr=1e-3, save_every=1000, val_every=10, warmup_steps=1, threads=1)
+    train(cfg, **QUIET)
+    df = pd.read_csv(tmp_path / "run" / "curve.csv")
+    assert df.step.tolist() == list(range(1, 31))
+    first, last = df.diffusion_loss[:5].mean(), df.diffusion_loss[-5:].mean()
+    assert first > 0.8  # an untrained ε-predictor: MSE ~ 1
+    assert last < 0.5 * first, (first, last)
+    val = df.dropna(subset=["val_diffusion_loss"]).set_index("step").val_diffusion_loss
+    assert list(val.index) == [10, 20, 30]
+    assert val[30] < 0.7 * val[10], val.tolist()
+
+
+def _state(out_dir):
+    return torch.load(out_dir / "train_state.pt", map_location="cpu", weights_only=False)
+
+
+def _assert_tree_equal(a, b, where=""):
+    if isinstance(a, torch.Tensor):
+        assert isinstance(b, torch.Tensor) and a.dtype == b.dtype and torch.equal(a, b), where
+    elif isinstance(a, dict):
+        assert a.keys() == b.keys(), where
+        for k in a:
+            _assert_tree_equal(a[k], b[k], f"{where}.{k}")
+    elif isinstance(a, (list, tuple)):
+        assert len(a) == len(b), where
+        for i, (x, y) in enumerate(zip(a, b)):
+            _assert_tree_equal(x, y, f"{where}[{i}]")
+    else:
+        assert a == b, f"{where}: {a!r} != {b!r}"
 
 
 def test_train_export_and_resume(tiny_dataset, tmp_path):
     path, _ = tiny_dataset
-    arch = {"width_coefficient": 0.1, "depth_coefficient": 0.1, "mha_num_attention_layers": 1}
-    cfg = TrainConfig(dataset=str(path), out_dir=str(tmp_path / "run"), export=str(tmp_path / "sim.pth"), arch=arch,
+    cfg = TrainConfig(dataset=str(path), out_dir=str(tmp_path / "run"), export=str(tmp_path / "sim.pth"), arch=ARCH,
                       steps=2, batch_size=4, save_every=1, val_every=1, warmup_steps=1, threads=1)
-    s = train(cfg, log=lambda *_: None)
+    s = train(cfg, **QUIET)
     assert s["step"] == 2 and s["finished"]
     model = load_nomad(tmp_path / "sim.pth")  # strict load of the exported EMA weights
     meta = read_sidecar(tmp_path / "sim.pth")
@@ -57,9 +175,45 @@ def test_train_export_and_resume(tiny_dataset, tmp_path):
     assert meta["arch"]["width_coefficient"] == 0.1
     assert model.vision_encoder.context_size == 3
     cfg.steps = 3
-    s = train(cfg, log=lambda *_: None)  # resumes from step 2
+    s = train(cfg, **QUIET)  # resumes from step 2
     assert s["step"] == 3
     assert read_sidecar(tmp_path / "sim.pth")["trained_steps"] == 3
+
+
+def test_resumed_training_equals_training_in_one_go(tiny_dataset, tmp_path):
+    """The documented resume (a wall-clock budget stops the run; rerunning the same command
+    continues): 2 runs stopped by the budget after 1 step each, then one finishing the remaining
+    3 steps == 5 steps in one go, bit for bit: model, EMA, optimiser (AdamW moments, step
+    counts), LR schedule, both RNGs, the exported weights and every logged loss."""
+    path, _ = tiny_dataset
+
+    def cfg(name, **kw):
+        return TrainConfig(dataset=str(path), out_dir=str(tmp_path / name), export=str(tmp_path / f"{name}.pth"),
+                           arch=ARCH, steps=5, batch_size=4, save_every=100, val_every=100, warmup_steps=2,
+                           lr=1e-3, threads=1, **kw)
+
+    s = train(cfg("once"), **QUIET)
+    assert s == {**s, "step": 5, "finished": True}
+    for k in (1, 2):
+        s = train(cfg("resumed", max_minutes=1e-9), **QUIET)  # budget used up after every step
+        assert s["step"] == k and not s["finished"]
+    s = train(cfg("resumed"), **QUIET)
+    assert s["step"] == 5 and s["finished"]
+
+    a, b = _state(tmp_path / "once"), _state(tmp_path / "resumed")
+    for key in ("step", "model", "ema", "opt", "sched", "np_rng", "torch_rng"):
+        _assert_tree_equal(a[key], b[key], key)
+    assert [k for k in a if k != "config"] == [k for k in b if k != "config"]
+    for k in a:
+        if k not in ("config", "step", "model", "ema", "opt", "sched", "np_rng", "torch_rng"):
+            _assert_tree_equal(a[k], b[k], k)
+    _assert_tree_equal(torch.load(tmp_path / "once.pth"), torch.load(tmp_path / "resumed.pth"), "export")
+    ca = pd.read_csv(tmp_path / "once" / "curve.csv")
+    cb = pd.read_csv(tmp_path / "resumed" / "curve.csv")
+    assert cb.step.tolist() == [1, 2, 3, 4, 5]
+    for col in ("loss", "dist_loss", "diffusion_loss", "lr"):
+        assert ca[col].tolist() == cb[col].tolist(), col
+    shutil.rmtree(tmp_path / "once")
 
 
 def test_training_rooms_are_not_evaluation_rooms():

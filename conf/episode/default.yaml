@@ -5,7 +5,6 @@ success_radius: 0.5
 time_budget_s: null       # null: budget_factor * shortest path / max_v + budget_offset_s
 budget_factor: 2.0
 budget_offset_s: 10.0
-waypoint_index: 2
-sample_selection: first   # NoMaD explore executes sample 0; "aligned" takes the best cos to d
+waypoint_index: 2         # NoMaD deployment: waypoint 2 of the executed sample (conf/execution)
 physics_hz: 60.0
 odometry_noise: {trans_frac_std: 0.0, rot_frac_std: 0.0, yaw_drift_std: 0.0}

@@ -6,5 +6,6 @@ defaults:
   - override /guidance: direction
   - override /selector: traversability
   - override /replanner: onboard
+  - override /execution: selected
 method:
   name: odg_replan

@@ -1,18 +1,21 @@
-"""Collect episode records of a sweep directory into one results table.
+"""Collect episode records of a sweep directory (or its archive) into one results table.
 
 A Hydra multirun writes one subdirectory per episode (any depth below the sweep dir) holding an
-``episode.json``; only final records (``"complete": true``) are used.
+``episode.json``; only final records (``"complete": true``) are used. :func:`collect_records`
+lives in :mod:`odg.analysis.archive` (re-exported here), which also writes and reads a sweep's
+``records.jsonl.gz``.
 """
 
 from __future__ import annotations
 
-import json
 import os
 import tempfile
 import warnings
 from pathlib import Path
 
 import pandas as pd
+
+from odg.analysis.archive import collect_records  # lives there; also importable from here
 
 #: Method keys in the paper's row order (Tables 1 and 2).
 METHOD_ORDER: tuple[str, ...] = ("nomad", "navidiffusor", "odg_noca", "odg_full", "odg_replan")
@@ -51,31 +54,6 @@ def ordered_envs(envs) -> list[str]:
     """``noobs``, ``randobs`` first (if present), then other envs alphabetically."""
     present = set(envs)
     return [e for e in ENV_ORDER if e in present] + sorted(present - set(ENV_ORDER))
-
-
-def collect_records(sweep_dir: str | Path) -> list[dict]:
-    """All complete ``episode.json`` records below ``sweep_dir`` (recursive), sorted by path.
-
-    Records that fail to parse, are not JSON objects, or lack ``"complete": true`` are skipped with
-    one warning giving their count. Each returned dict gets ``_dir`` (its episode directory, str).
-    """
-    sweep_dir = Path(sweep_dir)
-    records, skipped = [], 0
-    for p in sorted(sweep_dir.rglob("episode.json")):
-        try:
-            rec = json.loads(p.read_text())
-        except (OSError, ValueError):
-            skipped += 1
-            continue
-        if not isinstance(rec, dict) or rec.get("complete") is not True:
-            skipped += 1
-            continue
-        rec["_dir"] = str(p.parent)
-        records.append(rec)
-    if skipped:
-        warnings.warn(f"{skipped} episode.json file(s) below {sweep_dir} skipped "
-                      "(unreadable or not complete)", stacklevel=2)
-    return records
 
 
 def sort_frame(df: pd.DataFrame) -> pd.DataFrame:
@@ -120,6 +98,8 @@ def records_to_frame(records: list[dict], with_env_seed: bool = False) -> pd.Dat
     for hand-made envs), the key that pairs episodes of generated layouts across methods."""
     rows = [{c: r.get(c) for c in COLUMNS} for r in records]
     df = pd.DataFrame(rows, columns=list(COLUMNS))
+    if any("obstacles_reseeded" in r for r in records):  # scene re-drawn per episode (stats clusters)
+        df["obstacles_reseeded"] = [r.get("obstacles_reseeded") is True for r in records]
     if with_env_seed:
         df["env_seed"] = pd.array([env_seed_of(r) for r in records], dtype="Int64")
         df["condition"] = [condition_of(r) for r in records]
@@ -174,15 +154,26 @@ def read_results_csv(path: str | Path) -> pd.DataFrame:
 
 
 def load_sweep_records(sweep_dir: str | Path) -> list[dict]:
-    """Complete records of a sweep for the runners: skipped files reported on stderr, and a
-    one-line :class:`~odg.errors.OdgError` for a missing dir or a sweep without records."""
+    """Complete records of a sweep for the runners, from a sweep directory or its archive file
+    (``records.jsonl.gz``, :func:`odg.analysis.archive.load_archive`): skipped files reported on
+    stderr, and a one-line :class:`~odg.errors.OdgError` for a missing path, an unreadable archive
+    or no records."""
     import sys
 
+    from odg.analysis.archive import load_archive
     from odg.errors import OdgError
 
     sweep = Path(sweep_dir)
+    if sweep.is_file():
+        try:
+            records = load_archive(sweep)
+        except (OSError, EOFError, ValueError) as e:
+            raise OdgError(f"{sweep} is not a readable records archive ({type(e).__name__}: {e})") from None
+        if not records:
+            raise OdgError(f"no records in archive {sweep}")
+        return records
     if not sweep.is_dir():
-        raise OdgError(f"sweep directory {sweep} does not exist")
+        raise OdgError(f"sweep directory or records archive {sweep} does not exist")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         records = collect_records(sweep)

@@ -2,8 +2,11 @@
 
 Built on :mod:`odg.analysis.stats` from a results frame. Scopes: ``all`` (every episode of the sweep)
 and, when the sweep has several envs, one per env — generated layouts pooled into their family
-(``procgen_0..29`` -> ``procgen``, :func:`odg.analysis.stats.with_families`). Paired comparisons are
-``odg_full`` minus each other method over the same episodes. Pure functions returning strings.
+(``procgen_0..29`` -> ``procgen``, :func:`odg.analysis.stats.with_families`). CIs resample clusters
+(layouts, or (env, path) scenes of a fixed env; :func:`odg.analysis.stats.cluster_labels`), and each
+table says over what. Paired comparisons are ``odg_full`` minus each other method over the same
+episodes, with the test behind each p and Holm's adjustment over the table. Pure functions returning
+strings.
 """
 
 from __future__ import annotations
@@ -12,6 +15,7 @@ import math
 
 import pandas as pd
 
+from odg.analysis import pvalues as PV
 from odg.analysis import stats as S
 from odg.analysis.results import METHOD_LATEX, METHOD_TEXT, ordered_envs
 from odg.analysis.tables import METRICS as PAPER_METRICS
@@ -21,6 +25,7 @@ DECIMALS = {label: dec for label, _, dec, _ in PAPER_METRICS}
 HIGHER_IS_BETTER = {label: hi for label, _, _, hi in PAPER_METRICS}
 ARROWS = {True: "↑", False: "↓"}
 _TEX_ARROWS = {True: r"$\uparrow$", False: r"$\downarrow$"}
+LABELS = [m[0] for m in S.METRICS]
 
 
 def scopes(df: pd.DataFrame) -> dict[str, pd.DataFrame]:
@@ -40,41 +45,82 @@ def scope_title(scope: str, sub: pd.DataFrame) -> str:
 
 
 def fmt_estimate(e: S.Estimate, dec: int, signed: bool = False) -> str:
-    """``0.50 [0.30, 0.70]`` (``+0.50 [+0.30, +0.70]`` if ``signed``; ``-`` when n = 0)."""
+    """``0.50 [0.30, 0.70]`` (``+0.50 [+0.30, +0.70]`` if ``signed``; ``0.50 [n/a]`` with a single
+    cluster; ``-`` when n = 0)."""
     if e.n == 0 or math.isnan(e.mean):
         return "-"
     f = f"{{:+.{dec}f}}" if signed else f"{{:.{dec}f}}"
+    if math.isnan(e.lo) or math.isnan(e.hi):
+        return f"{f.format(e.mean)} [n/a]"
     return f"{f.format(e.mean)} [{f.format(e.lo)}, {f.format(e.hi)}]"
 
 
 def fmt_p(p: float, note: str = "") -> str:
-    """``0.012``, ``<0.001``, ``1.000*`` (all differences zero), ``-`` (no pairs)."""
+    """``0.012``, ``<0.001``, ``1.000*`` (nothing to test: no discordant pair or all differences
+    zero), ``-`` (no pairs)."""
     if math.isnan(p):
         return "-"
     text = "<0.001" if p < 0.001 else f"{p:.3f}"
-    return text + ("*" if note == "all differences zero" else "")
+    return text + ("*" if note in PV.UNINFORMATIVE else "")
 
 
-_CI_NOTE = ("mean [95 % CI], percentile bootstrap over episodes (10,000 resamples, rng seed 0); "
-            "SR ↑, Clo. [m] ↓, CR ↓, SPL ↑")
-_PAIRED_NOTE = ("ODG-NoMaD (full) minus the other method over the same episodes (matched on env/layout, "
-                "path, seed): mean difference [95 % paired-bootstrap CI] and two-sided Wilcoxon "
-                "signed-rank p (zero differences dropped; * = all differences zero, reported as p = 1). "
-                "Better for ODG-NoMaD (full): Δ > 0 for SR and SPL, Δ < 0 for Clo. and CR")
+def ci_over(sub: pd.DataFrame) -> str:
+    """What the CIs of a scope resample: ``"95 % percentile bootstrap over 30 layouts (90 episodes)"``
+    (per method; ranges when methods differ)."""
+    cl = S.cluster_labels(sub)
+    per = [(cl[sub["method"] == m].nunique(), int((sub["method"] == m).sum())) for m in sub["method"].unique()]
+    gs, ns = sorted({g for g, _ in per}), sorted({n for _, n in per})
+    what = S.describe_clusters(cl)
+    if len(gs) > 1:
+        what = f"{gs[0]}–{gs[-1]} clusters ({what} in all)"
+    eps = f"{ns[0]}" if len(ns) == 1 else f"{ns[0]}–{ns[-1]}"
+    return f"95 % percentile bootstrap over {what} ({eps} episodes) per method"
+
+
+def tex(s: str) -> str:
+    """:func:`latex_escape` plus the few non-ASCII signs of the notes."""
+    s = latex_escape(s).replace(r"95 \%", r"95\,\%")
+    for a, b in (("Δ", r"$\Delta$"), ("×", r"$\times$"), ("–", "--"), ("—", "---")):
+        s = s.replace(a, b)
+    return s
+
+
+_CI_NOTE = ("mean [95 % CI]: percentile bootstrap resampling clusters — a generated layout, or an (env, path) "
+            "scene of a fixed env whose seeds are reruns — with replacement and averaging all their episodes "
+            "(10,000 resamples, rng seed 0; n/a: a single cluster); SR ↑, Clo. [m] ↓, CR ↓, SPL ↑")
+_PAIRED_NOTE = (
+    "ODG-NoMaD (full) minus the other method over the same episodes (matched on env/layout, path, seed, "
+    "condition): mean difference Δ [95 % bootstrap CI resampling clusters of matched pairs, 10,000 resamples, "
+    "rng seed 0]. p is two-sided, from the test named in the last column: McNemar exact (d/n discordant) = "
+    "exact binomial test (p = 0.5) on the d discordant of n episode pairs (0/1 metrics: SR, CR); "
+    "permutation = paired sign-flip permutation test of the mean difference over the episode pairs (Clo., "
+    "SPL; exact enumeration up to 2^13 sign patterns, else 10,000 random ones, rng seed 0); permutation over "
+    "N layouts = the same flipping each cluster's summed difference as a whole, used for every metric where "
+    "generated layouts hold several pairs (pairs of one layout are not independent). 1.000* = nothing to test "
+    "(no discordant pair, or all differences zero), p = 1. p (Holm): Holm-adjusted over all comparisons × "
+    "metrics of the same table. Better for ODG-NoMaD (full): Δ > 0 for SR and SPL, Δ < 0 for Clo. and CR")
+
+
+def _heads(arrows) -> list[str]:
+    return [f"{lab} {arrows[HIGHER_IS_BETTER[lab]]}" for lab in LABELS]
+
+
+def _row_counts(e: dict[str, S.Estimate]) -> tuple[int, int]:
+    return max(x.n for x in e.values()), max(x.clusters for x in e.values())
 
 
 def ci_markdown(df: pd.DataFrame) -> str:
     """Per-method ``mean [lo, hi]`` tables of every scope, as Markdown (ends with a newline)."""
-    labels = [m[0] for m in S.METRICS]
     lines = [f"Per-method {_CI_NOTE}.", ""]
     for scope, sub in scopes(df).items():
         est = S.method_estimates(sub)
-        lines += [f"**{scope_title(scope, sub)}**", "",
-                  "| Method | n | " + " | ".join(f"{lab} {ARROWS[HIGHER_IS_BETTER[lab]]}" for lab in labels) + " |",
-                  "|:---|---:|" + "|".join(["---:"] * len(labels)) + "|"]
+        lines += [f"**{scope_title(scope, sub)}**", "", f"CIs: {ci_over(sub)}.", "",
+                  "| Method | n | clusters | " + " | ".join(_heads(ARROWS)) + " |",
+                  "|:---|---:|---:|" + "|".join(["---:"] * len(LABELS)) + "|"]
         for method, e in est.items():
-            n = max(x.n for x in e.values())
-            row = [METHOD_TEXT.get(method, method), str(n)] + [fmt_estimate(e[lab], DECIMALS[lab]) for lab in labels]
+            n, g = _row_counts(e)
+            row = [METHOD_TEXT.get(method, method), str(n), str(g)]
+            row += [fmt_estimate(e[lab], DECIMALS[lab]) for lab in LABELS]
             lines.append("| " + " | ".join(row) + " |")
         lines.append("")
     return "\n".join(lines)
@@ -82,20 +128,20 @@ def ci_markdown(df: pd.DataFrame) -> str:
 
 def ci_latex(df: pd.DataFrame) -> str:
     """The tables of :func:`ci_markdown` as booktabs ``table`` environments (label ``tab:ci_<scope>``)."""
-    labels = [m[0] for m in S.METRICS]
     out = []
     for scope, sub in scopes(df).items():
         est = S.method_estimates(sub)
-        head = " & ".join(["Method", "$n$"] + [f"{lab} {_TEX_ARROWS[HIGHER_IS_BETTER[lab]]}" for lab in labels])
+        head = " & ".join(["Method", "$n$", "clusters"] + _heads(_TEX_ARROWS))
         lines = [r"\begin{table*}[t]", r"\centering",
-                 r"\caption{" + latex_escape(scope_title(scope, sub)) + r": mean and 95\,\% percentile-bootstrap "
-                 r"confidence interval over episodes (10{,}000 resamples).}",
+                 r"\caption{" + latex_escape(scope_title(scope, sub)) + ": mean and "
+                 + tex(ci_over(sub)) + r" (10{,}000 resamples of whole "
+                 r"clusters: a generated layout, or an (env, path) scene of a fixed env).}",
                  r"\label{tab:ci_" + scope + "}", r"\small",
-                 r"\begin{tabular}{l r " + " ".join("c" * len(labels)) + "}", r"\toprule", head + r" \\", r"\midrule"]
+                 r"\begin{tabular}{l r r " + " ".join("c" * len(LABELS)) + "}", r"\toprule", head + r" \\", r"\midrule"]
         for method, e in est.items():
-            n = max(x.n for x in e.values())
-            cells = [fmt_estimate(e[lab], DECIMALS[lab]) if e[lab].n else "--" for lab in labels]
-            lines.append(" & ".join([METHOD_LATEX.get(method, latex_escape(method)), str(n)] + cells) + r" \\")
+            n, g = _row_counts(e)
+            cells = [fmt_estimate(e[lab], DECIMALS[lab]) if e[lab].n else "--" for lab in LABELS]
+            lines.append(" & ".join([METHOD_LATEX.get(method, latex_escape(method)), str(n), str(g)] + cells) + r" \\")
         lines += [r"\bottomrule", r"\end{tabular}", r"\end{table*}", ""]
         out.append("\n".join(lines))
     return "\n".join(out)
@@ -108,57 +154,71 @@ def _paired(sub: pd.DataFrame) -> dict[str, dict[str, S.PairedComparison]]:
     return res
 
 
+def paired_over(sub: pd.DataFrame, res: dict) -> str:
+    """The per-table note: what the Δ CIs resample and the Holm family."""
+    ref = sub["method"] == S.REFERENCE
+    m = sum(not math.isnan(c.p_value) for by in res.values() for c in by.values())
+    k = len(res)
+    return (f"Δ CIs over the {S.describe_clusters(S.cluster_labels(sub)[ref])} of the matched pairs; Holm over "
+            f"the {m} tests of this table ({k} comparison{'s' if k != 1 else ''} × {len(LABELS)} metrics)")
+
+
 def paired_markdown(df: pd.DataFrame) -> str:
-    """Paired comparisons of ``odg_full`` with every other method, per scope, as Markdown
-    (empty string when ``odg_full`` is absent)."""
-    labels = [m[0] for m in S.METRICS]
+    """Paired comparisons of ``odg_full`` with every other method, per scope, as Markdown: one row
+    per (method, metric) with pairs, clusters, Δ [CI], p, Holm p and the test (empty string when
+    ``odg_full`` is absent)."""
     lines = []
     for scope, sub in scopes(df).items():
         res = _paired(sub)
         if not res:
             continue
-        lines += [f"**{scope_title(scope, sub)}**", "",
-                  "| ODG-NoMaD (full) vs | pairs | " + " | ".join(f"Δ{lab} | p" for lab in labels) + " |",
-                  "|:---|---:|" + "|".join(["---:|---:"] * len(labels)) + "|"]
+        lines += [f"**{scope_title(scope, sub)}**", "", f"{paired_over(sub, res)}.", "",
+                  "| ODG-NoMaD (full) vs | metric | pairs | clusters | Δ [95 % CI] | p | p (Holm) | test |",
+                  "|:---|:---|---:|---:|---:|---:|---:|:---|"]
         for other, by in res.items():
-            n = max(c.n for c in by.values())
-            row = [METHOD_TEXT.get(other, other), str(n)]
-            for lab in labels:
+            for lab in LABELS:
                 c = by[lab]
-                row += [fmt_estimate(c.diff, DECIMALS[lab], signed=True), fmt_p(c.p_value, c.note)]
-            lines.append("| " + " | ".join(row) + " |")
+                lines.append("| " + " | ".join([
+                    METHOD_TEXT.get(other, other), f"{lab} {ARROWS[HIGHER_IS_BETTER[lab]]}", str(c.n),
+                    str(c.diff.clusters), fmt_estimate(c.diff, DECIMALS[lab], signed=True),
+                    fmt_p(c.p_value, c.note), fmt_p(c.p_holm), c.test]) + " |")
         lines.append("")
     return "\n".join([f"{_PAIRED_NOTE}.", ""] + lines) if lines else ""
 
 
+def _tex_p(text: str) -> str:
+    return text.replace("<", "$<$").replace("*", "$^*$")
+
+
 def paired_latex(df: pd.DataFrame) -> str:
     """The tables of :func:`paired_markdown` as booktabs ``table*`` (label ``tab:paired_<scope>``)."""
-    labels = [m[0] for m in S.METRICS]
     out = []
     for scope, sub in scopes(df).items():
         res = _paired(sub)
         if not res:
             continue
-        k = len(labels)
-        group = " & ".join(rf"\multicolumn{{2}}{{c}}{{$\Delta${lab}}}" for lab in labels)
-        cmid = " ".join(rf"\cmidrule(lr){{{3 + 2 * i}-{4 + 2 * i}}}" for i in range(k))
         lines = [r"\begin{table*}[t]", r"\centering",
                  r"\caption{" + latex_escape(scope_title(scope, sub)) + r": ODG-NoMaD (full) minus each method "
-                 r"over the same episodes; mean difference with 95\,\% paired-bootstrap CI and two-sided Wilcoxon "
-                 r"signed-rank $p$ (zero differences dropped; $^*$ all differences zero, $p=1$). "
-                 r"$\Delta>0$ favours ODG-NoMaD (full) for SR and SPL, $\Delta<0$ for Clo.\ and CR.}",
-                 r"\label{tab:paired_" + scope + "}", r"\small", r"\setlength{\tabcolsep}{3pt}",
-                 r"\begin{tabular}{l r " + " ".join("cc" for _ in labels) + "}", r"\toprule",
-                 "& & " + group + r" \\", cmid,
-                 " & ".join(["vs", "pairs"] + ["$\\Delta$ [CI]", "$p$"] * k) + r" \\", r"\midrule"]
-        for other, by in res.items():
-            n = max(c.n for c in by.values())
-            row = [METHOD_LATEX.get(other, latex_escape(other)), str(n)]
-            for lab in labels:
+                 r"over the same episodes; mean difference with 95\,\% bootstrap CI resampling clusters of matched "
+                 r"pairs, two-sided $p$ of the named test (McNemar exact: binomial test on the discordant episode "
+                 r"pairs; permutation: paired sign-flip test of the mean, exact up to $2^{13}$ patterns, else "
+                 r"10{,}000; over layouts: whole clusters flipped; $^*$ nothing to test, $p=1$) and its Holm "
+                 r"adjustment. " + tex(paired_over(sub, res)) + r". $\Delta>0$ favours ODG-NoMaD (full) "
+                 r"for SR and SPL, $\Delta<0$ for Clo.\ and CR.}",
+                 r"\label{tab:paired_" + scope + "}", r"\small", r"\setlength{\tabcolsep}{4pt}",
+                 r"\begin{tabular}{l l r r c r r l}", r"\toprule",
+                 r"vs & metric & pairs & clusters & $\Delta$ [95\,\% CI] & $p$ & $p_\mathrm{Holm}$ & test \\",
+                 r"\midrule"]
+        for i, (other, by) in enumerate(res.items()):
+            if i:
+                lines.append(r"\addlinespace")
+            for j, lab in enumerate(LABELS):
                 c = by[lab]
-                row += [fmt_estimate(c.diff, DECIMALS[lab], signed=True),
-                        fmt_p(c.p_value, c.note).replace("<", "$<$").replace("*", "$^*$")]
-            lines.append(" & ".join(row) + r" \\")
+                name = METHOD_LATEX.get(other, latex_escape(other)) if j == 0 else ""
+                lines.append(" & ".join([
+                    name, f"{lab} {_TEX_ARROWS[HIGHER_IS_BETTER[lab]]}", str(c.n), str(c.diff.clusters),
+                    fmt_estimate(c.diff, DECIMALS[lab], signed=True), _tex_p(fmt_p(c.p_value, c.note)),
+                    _tex_p(fmt_p(c.p_holm)), tex(c.test)]) + r" \\")
         lines += [r"\bottomrule", r"\end{tabular}", r"\end{table*}", ""]
         out.append("\n".join(lines))
     return "\n".join(out)

@@ -20,6 +20,7 @@ from typing import Callable
 import numpy as np
 import torch
 
+from odg.control.execution import Execution
 from odg.control.pd import pd_control
 from odg.errors import OdgError, PlanningError
 from odg.guidance.base import CostGuidance, GuidanceTarget
@@ -31,6 +32,7 @@ from odg.planning.replan import NoReplanner, ReplanEvent
 from odg.planning.segment import Segmentation, segment_path
 from odg.planning.waypoints import ActiveWaypointTracker, body_direction
 from odg.policy.runtime import PolicyRunner
+from odg.eval.contacts import ContactEvent, ContactLog
 from odg.eval.metrics import EpisodeMetrics, compute_metrics
 from odg.eval.timing import StageClock
 from odg.sim.groundtruth import scene_grid
@@ -53,7 +55,6 @@ class EpisodeSettings:
     budget_factor: float = 2.0
     budget_offset_s: float = 10.0
     waypoint_index: int = 2  # NoMaD deployment: waypoint 2 of the chosen sample
-    sample_selection: str = "first"  # "first" (NoMaD explore: sample 0) or "aligned" (best cos to d)
     physics_hz: float = 60.0
     odometry_noise: OdometryNoise = OdometryNoise()
 
@@ -62,8 +63,6 @@ class EpisodeSettings:
             raise OdgError(f"episode.rate_hz must be > 0, got {self.rate_hz}")
         if self.time_budget_s is not None and not self.time_budget_s > 0:
             raise OdgError(f"episode.time_budget_s must be > 0 (or null for the default), got {self.time_budget_s}")
-        if self.sample_selection not in ("first", "aligned"):
-            raise OdgError(f"episode.sample_selection must be 'first' or 'aligned', got {self.sample_selection!r}")
 
 
 def _fuse(grids: list[OccupancyGrid]) -> OccupancyGrid:
@@ -188,21 +187,15 @@ class EpisodeResult:
     log: dict  # per-step diagnostics (desired and selected directions, chosen waypoints)
     replans: list[ReplanEvent] = field(default_factory=list)  # every replanning attempt, in order
     onboard_obstacles_xy: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # marked by the replanner
+    contacts: list[ContactEvent] = field(default_factory=list)  # every contact event, in order
+    contact_time_s: float = 0.0  # time in contact with anything but the floor
+    post_map_clearance_m: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (K,) closest approach
+    post_map_displacement_m: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (K,) pushed by, at the end
 
     @property
     def num_replans(self) -> int:
         """Successful replans (the path was replaced)."""
         return sum(1 for e in self.replans if e.ok)
-
-
-def choose_sample(positions_m: np.ndarray, direction: np.ndarray, rule: str, waypoint_index: int) -> int:
-    """Index of the executed sample: 0 as NoMaD's explore, or the one whose chosen waypoint is
-    best aligned (cosine) with the desired direction."""
-    if rule == "first":
-        return 0
-    wp = positions_m[:, waypoint_index]
-    cos = wp @ direction / (np.linalg.norm(wp, axis=1) + 1e-9)
-    return int(np.argmax(cos))
 
 
 def _target(pose: np.ndarray, active: np.ndarray, direction: np.ndarray, metres_per_unit: float) -> GuidanceTarget:
@@ -224,9 +217,12 @@ def run_episode(
     seed: int = 0,
     bev: Callable = traversability_bev,
     replanner=None,
+    execution: Execution = Execution(),
 ) -> EpisodeResult:
     """The 4 Hz control loop of DESIGN §1 on a prepared scene. ``replanner`` (default
-    :class:`~odg.planning.replan.NoReplanner`: plan once, as the paper) may replace the path."""
+    :class:`~odg.planning.replan.NoReplanner`: plan once, as the paper) may replace the path;
+    ``execution`` turns the samples and d̂_trav into the controller's waypoint (default: NoMaD's
+    sample 0)."""
     world = scene.world
     robot = world.robot_spec
     dt = 1.0 / settings.rate_hz
@@ -249,6 +245,8 @@ def run_episode(
 
     traj, odom = [world.true_pose()], [odo.pose.copy()]
     clock, log = StageClock(), defaultdict(list)
+    contacts = ContactLog(world.bodies, world.physics_dt, world.post_map_positions())
+    clearance = np.full(len(world.post_map_groups), np.inf)  # closest approach per post-map obstacle
     collisions, in_contact, fallbacks = 0, False, 0
     stopped = False
     wall0 = time.perf_counter()
@@ -277,21 +275,29 @@ def run_episode(
             target = _target(pose, active, direction, policy.metres_per_unit)
             out = policy.act(gen, guidance.bind(target) if guided else None, guidance.guide_steps)  # Eq. 2-6
         with clock("control"):
-            k = choose_sample(out.positions_m, target.direction, settings.sample_selection, settings.waypoint_index)
-            wp = out.positions_m[k, settings.waypoint_index]
+            deviated = sel is not None and (sel.fallback or sel.phi_deg != 0.0)
+            k, wp, turn = execution.waypoint(out.positions_m, target.direction, deviated, settings.waypoint_index)
             v, w = pd_control(wp, dt=dt, max_v=robot.max_v, max_w=robot.max_w)
+            if turn:
+                v, w = 0.0, math.copysign(robot.max_w, wp[1])
         with clock("physics"):
             res = world.step(v, w, dt)
         odo.integrate(res.increments)
         touching = bool(res.touched)
-        collisions += int(touching and not in_contact)
+        collisions += int(touching and not in_contact)  # the paper's collision: any contact onset
         in_contact = touching
+        contacts.update(steps, (steps - 1) * dt, res.contacts, res.contact_time_s, world.post_map_positions())
+        clearance = np.minimum(clearance, res.post_map_clearance_m) if clearance.size else clearance
         traj.append(world.true_pose())
         odom.append(odo.pose.copy())
         log["d_hat"].append(d_hat.tolist())
         log["direction"].append(np.asarray(direction).tolist())
+        log["phi_deg"].append(None if sel is None else float(sel.phi_deg))
+        log["fallback"].append(bool(fallback))
+        log["sample"].append(int(k))
         log["waypoint"].append(wp.tolist())
         log["cmd"].append([v, w])
+        log["clearance_m"].append(float(res.post_map_clearance_m.min()) if res.post_map_clearance_m.size else None)
         if np.hypot(*(odo.pose[:2] - goal)) <= settings.stop_radius:
             stopped = True
             break
@@ -299,6 +305,11 @@ def run_episode(
     traj_a, odom_a = np.asarray(traj), np.asarray(odom)
     metrics = compute_metrics(traj_a[:, :2], goal, collisions, scene.shortest_path_m, settings.success_radius)
     stage_ms = clock.medians_ms()
+    events = contacts.finish()
+    displacement = (np.hypot(*(world.post_map_positions() - contacts.start_xy).T) if world.post_map_groups
+                    else np.zeros(0))
     return EpisodeResult(metrics, traj_a, odom_a, steps, steps * dt, wall, budget, stopped, fallbacks, stage_ms,
                          dict(log), replans=list(replanner.events),
-                         onboard_obstacles_xy=replanner.onboard_obstacles_xy())
+                         onboard_obstacles_xy=replanner.onboard_obstacles_xy(), contacts=events,
+                         contact_time_s=contacts.contact_time_s, post_map_clearance_m=clearance,
+                         post_map_displacement_m=np.atleast_1d(displacement))

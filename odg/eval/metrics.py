@@ -2,7 +2,9 @@
 
 SPL follows habitat-lab / Anderson et al. 2018: ``SPL = S * l / max(p, l)`` with ``S`` the
 success indicator, ``l`` the shortest feasible path length on the true scene and ``p`` the
-travelled length (``S`` if both are 0; NaN if ``l`` is not finite).
+travelled length (``S`` if both are 0; NaN if ``l`` is not finite). ``l`` treats the pushable
+post-map obstacles as fixed, so a run that bulldozes one can travel less than ``l`` and score
+SPL = 1; ``spl_collision_free = SPL * (no collision)`` is reported beside it for that reason.
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ class EpisodeMetrics:
     spl: float
     path_length_m: float
     shortest_path_m: float
+    spl_collision_free: float = 0.0  # SPL if the run touched nothing, else 0
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -60,14 +63,16 @@ def compute_metrics(
     closeness = float(np.hypot(*(traj[-1] - np.asarray(goal_xy, dtype=np.float64)[:2])))
     success = closeness <= success_radius
     p = path_length(traj)
+    value = spl(success, float(shortest_path_m), p)
     return EpisodeMetrics(
         success=bool(success),
         closeness_m=closeness,
         collided=int(collisions) > 0,
         collisions=int(collisions),
-        spl=spl(success, float(shortest_path_m), p),
+        spl=value,
         path_length_m=p,
         shortest_path_m=float(shortest_path_m),
+        spl_collision_free=value if int(collisions) == 0 else 0.0,
     )
 
 

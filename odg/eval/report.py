@@ -8,9 +8,33 @@ from pathlib import Path
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
+from odg.eval.contacts import CONTACT_RULES, summarise
 from odg.eval.episode import EpisodeResult, Scene
 
-SCALARS = ("success", "closeness_m", "collided", "collisions", "spl", "path_length_m", "shortest_path_m")
+SCALARS = ("success", "closeness_m", "collided", "collisions", "spl", "path_length_m", "shortest_path_m",
+           "spl_collision_free")
+
+
+def _finite_or_none(a) -> list:
+    return [None if not np.isfinite(v) else round(float(v), 4) for v in np.asarray(a, dtype=np.float64).ravel()]
+
+
+def contact_fields(result: EpisodeResult) -> dict:
+    """What was touched, for how long, how close the robot came to the obstacles the map never
+    saw and how far it pushed them (DESIGN §7)."""
+    clear = np.asarray(result.post_map_clearance_m, dtype=np.float64)
+    disp = np.asarray(result.post_map_displacement_m, dtype=np.float64)
+    finite = clear[np.isfinite(clear)]
+    return {
+        **summarise(result.contacts),
+        "contact_time_s": round(float(result.contact_time_s), 4),
+        "min_clearance_m": round(float(finite.min()), 4) if finite.size else None,  # None: never within 1 m
+        "post_map_clearance_m": _finite_or_none(clear),
+        "obstacle_displacement_m": round(float(disp.max()), 4) if disp.size else 0.0,
+        "post_map_displacement_m": _finite_or_none(disp),
+        "contacts": [e.to_dict() for e in result.contacts],
+        "contact_rules": dict(CONTACT_RULES),
+    }
 
 
 def build_record(cfg: DictConfig, config_hash: str, scene: Scene, result: EpisodeResult, wall_total_s: float) -> dict:
@@ -28,6 +52,7 @@ def build_record(cfg: DictConfig, config_hash: str, scene: Scene, result: Episod
         "time_budget_s": float(result.time_budget_s),
         "stopped": bool(result.stopped),
         "selector_fallbacks": int(result.selector_fallbacks),
+        **contact_fields(result),
         "replans": int(result.num_replans),
         "replan_events": [e.to_dict() for e in result.replans],
         "onboard_obstacles": np.round(result.onboard_obstacles_xy, 4).tolist(),
@@ -39,6 +64,7 @@ def build_record(cfg: DictConfig, config_hash: str, scene: Scene, result: Episod
         "breakpoints": [int(b) for b in scene.segmentation.breakpoints],
         "headings_deg": [float(h) for h in np.degrees(scene.segmentation.headings)],
         "post_map_obstacles": [o.footprint().tolist() for o in scene.post_map],
+        "post_map_heights": [float(o.height) for o in scene.post_map],
         "stage_ms": result.stage_ms,
         "scene_timings_s": scene.timings,
         "log": result.log,

@@ -5,7 +5,8 @@ diffusion head (rows whose goal is not a negative), alpha = 1e-4; goal masked wi
 0.5; AdamW with a cosine schedule and linear warm-up; an EMA of the weights (diffusers'
 ``EMAModel``, power 0.75, as NoMaD) is what gets exported. Training is resumable: the full state
 (model, EMA, optimiser, schedule, step, RNG) is saved every ``save_every`` steps and at the
-wall-clock budget, and a rerun continues from it.
+wall-clock budget, and a rerun continues from it, bit-identical to training in one go (the global
+torch RNG, which draws the dropout and drop-connect masks, is part of the saved state).
 """
 
 from __future__ import annotations
@@ -116,6 +117,8 @@ def train(cfg: TrainConfig, log=print) -> dict:
         ema.load_state_dict(st["ema"])
         rng.bit_generator.state = st["np_rng"]
         gen.set_state(st["torch_rng"])
+        if "torch_global_rng" in st:  # dropout / drop-connect draws (older states lack it)
+            torch.set_rng_state(st["torch_global_rng"])
         step = int(st["step"])
         log(f"[train] resumed from {state_path} at step {step}")
 
@@ -130,7 +133,7 @@ def train(cfg: TrainConfig, log=print) -> dict:
         tmp = state_path.with_suffix(".tmp")
         torch.save({"model": model.state_dict(), "opt": opt.state_dict(), "sched": sched.state_dict(),
                     "ema": ema.state_dict(), "np_rng": rng.bit_generator.state, "torch_rng": gen.get_state(),
-                    "step": step, "config": asdict(cfg)}, tmp)
+                    "torch_global_rng": torch.get_rng_state(), "step": step, "config": asdict(cfg)}, tmp)
         tmp.replace(state_path)
 
     def val_loss() -> float:

@@ -274,25 +274,31 @@ def _place_post_map(scene: _Scene, layout: Layout, rng: np.random.Generator, cou
 
 
 @lru_cache(maxsize=64)
-def build_procgen(seed: int, post_map_count: tuple[int, int] = (1, 3), rules: PathRules = PathRules()) -> ProcgenEnv:
+def build_procgen(seed: int, post_map_count: tuple[int, int] = (1, 3), rules: PathRules = PathRules(),
+                  split: str = "eval") -> ProcgenEnv:
     """The benchmark environment of ``seed`` with everything the generator checked.
 
-    If the office of ``seed`` admits no pair of some kind (rare: a very cluttered or empty room),
-    the next office of a derived seed chain is tried, still inside the ``eval`` range.
+    ``split`` is ``eval`` (the offices the tables report) or ``val`` (the disjoint range on which
+    parameters are chosen). If the office of ``seed`` admits no pair of some kind (rare: a very
+    cluttered or empty room), the next office of a derived seed chain is tried, inside the same
+    range.
     """
+    if split not in ("eval", "val"):
+        raise LayoutError(f"env.split must be 'eval' or 'val', got {split!r}")
     seed = check_seed(seed)
     lo, hi = (int(v) for v in post_map_count)
     if not 0 <= lo <= hi:
         raise LayoutError(f"post_map_count must be [lo, hi] with 0 <= lo <= hi, got {list(post_map_count)}")
     t0 = time.perf_counter()
-    rng = np.random.default_rng([SEED_OFFSETS["eval"] + seed, 7])
+    rng = np.random.default_rng([SEED_OFFSETS[split] + seed, 7])
     office_seed = seed
+    prefix = "procgen" if split == "eval" else f"procgen_{split}"
     for attempt in range(20):
-        office = generate_office(office_seed, split="eval")
+        office = generate_office(office_seed, split=split)
         scene = _Scene(office, rules)
         pairs = _find_pairs(scene, rng)
         if pairs is not None:
-            layout = replace(office, name=f"procgen_{seed}", source=f"procgen(seed={seed})",
+            layout = replace(office, name=f"{prefix}_{seed}", source=f"{prefix}(seed={seed})",
                              paths=tuple(PathSpec(start=p.start, goal=p.goal) for p in pairs))
             placed = _place_post_map(scene, layout, rng, (lo, hi)) if hi > 0 else (layout, [])
             if placed is not None:
@@ -302,9 +308,9 @@ def build_procgen(seed: int, post_map_count: tuple[int, int] = (1, 3), rules: Pa
     raise LayoutError(f"procgen(seed={seed}): no office with a pair of every path kind after 20 offices")
 
 
-def procgen_layout(seed, post_map_count=(1, 3)) -> Layout:
+def procgen_layout(seed, post_map_count=(1, 3), split: str = "eval") -> Layout:
     """Hydra ``env.generator`` target: the validated :class:`Layout` of benchmark ``seed``."""
     seed = check_seed(seed)
     if isinstance(post_map_count, (str, bytes)) or len(post_map_count) != 2:
         raise LayoutError(f"post_map_count must be [lo, hi], got {post_map_count!r}")
-    return build_procgen(seed, (int(post_map_count[0]), int(post_map_count[1]))).layout
+    return build_procgen(seed, (int(post_map_count[0]), int(post_map_count[1])), split=str(split)).layout

@@ -29,6 +29,19 @@ DEFAULT_COLORS = {
 WALL_COLOR = (0.85, 0.83, 0.78)
 
 
+CLEARANCE_PROBE_M = 1.0  # closest-approach queries look this far (beyond: inf)
+
+
+@dataclass(frozen=True)
+class BodyInfo:
+    """What a body is: ``name`` (``wall_2``, ``table_0``, ``post_map_1:box``), ``kind``
+    (``wall`` | ``furniture`` | ``post_map_obstacle``) and its index within that kind."""
+
+    name: str
+    kind: str
+    index: int
+
+
 @dataclass(frozen=True)
 class DepthFrame:
     """A depth image (metres, planar z) with the camera model that produced it."""
@@ -140,10 +153,15 @@ class World:
         self.floor = self.bc.loadURDF("plane.urdf", useFixedBase=True)
         self.static_bodies: list[int] = []
         self.movable_bodies: list[int] = []
+        self.post_map_groups: list[list[int]] = []  # body ids of each post-map obstacle, in order
+        self.bodies: dict[int, BodyInfo] = {}  # every body the robot can touch: name and kind
         self.robot_id: int | None = None
+        self.track_clearance = True  # closest approach to post-map obstacles at every sub-step
         self._build_walls()
-        for f in layout.furniture:
-            self.static_bodies += self._add_obstacle(f, mass=0.0)
+        for i, f in enumerate(layout.furniture):
+            ids = self._add_obstacle(f, mass=0.0)
+            self.static_bodies += ids
+            self.bodies.update({b: BodyInfo(f"{f.kind}_{i}", "furniture", i) for b in ids})
         self._onboard_intr = PinholeIntrinsics.from_hfov(onboard.width, onboard.height, onboard.hfov_deg)
         R_body = _rot_y(math.radians(onboard.pitch_deg)) @ _BODY_FROM_OPTICAL
         self._onboard_R_body = R_body
@@ -175,7 +193,9 @@ class World:
             (W / 2, -t / 2, W / 2 + t, t / 2), (W / 2, D + t / 2, W / 2 + t, t / 2),
             (-t / 2, D / 2, t / 2, D / 2), (W + t / 2, D / 2, t / 2, D / 2),
         ):
-            self.static_bodies.append(self._box((cx, cy, h / 2), (hx, hy, h / 2), 0.0, rgba, 0.0))
+            b = self._box((cx, cy, h / 2), (hx, hy, h / 2), 0.0, rgba, 0.0)
+            self.bodies[b] = BodyInfo(f"wall_{len(self.static_bodies)}", "wall", len(self.static_bodies))
+            self.static_bodies.append(b)
 
     def _add_obstacle(self, o: Obstacle, mass: float) -> list[int]:
         """Bodies of one obstacle. Tables and chairs are tops on legs, so the floor beneath
@@ -213,7 +233,25 @@ class World:
             ids = self._add_obstacle(o, mass=mass)
             for i in ids:
                 self.bc.changeDynamics(i, -1, lateralFriction=0.6)
+            k = len(self.post_map_groups)
+            self.bodies.update({b: BodyInfo(f"post_map_{k}:{o.kind}", "post_map_obstacle", k) for b in ids})
             self.movable_bodies += ids
+            self.post_map_groups.append(ids)
+
+    def post_map_positions(self) -> np.ndarray:
+        """(K, 2) current floor position of each post-map obstacle (its first body's base)."""
+        return np.array([self.bc.getBasePositionAndOrientation(g[0])[0][:2] for g in self.post_map_groups],
+                        dtype=np.float64).reshape(-1, 2)
+
+    def post_map_clearance(self, within: float = CLEARANCE_PROBE_M) -> np.ndarray:
+        """(K,) distance from the robot's body to each post-map obstacle (any of its parts),
+        from the true scene; ``inf`` beyond ``within`` metres; negative when penetrating."""
+        out = np.full(len(self.post_map_groups), np.inf)
+        for k, g in enumerate(self.post_map_groups):
+            for b in g:
+                for c in self.bc.getClosestPoints(self.robot_id, b, within):
+                    out[k] = min(out[k], float(c[8]))
+        return out
 
     # ------------------------------------------------------------------ cameras
     def _render(self, eye: np.ndarray, R_world_from_optical: np.ndarray, intr: PinholeIntrinsics,
@@ -282,6 +320,9 @@ class World:
         """
         n = max(1, int(round(duration / self.physics_dt)))
         touched: set[int] = set()
+        contacts: dict[int, ContactSample] = {}
+        contact_substeps = 0
+        clearance = np.full(len(self.post_map_groups), np.inf)
         increments = np.zeros((n, 3))
         prev = self.true_pose()
         h = self.robot_spec.height / 2 + 0.002
@@ -294,15 +335,30 @@ class World:
             if abs(roll) > 1e-3 or abs(pitch) > 1e-3 or abs(pos[2] - h) > 1e-3:
                 self.bc.resetBasePositionAndOrientation(
                     self.robot_id, [pos[0], pos[1], h], self.bc.getQuaternionFromEuler([0, 0, yaw_new]))
+            any_contact = False
             for c in self.bc.getContactPoints(bodyA=self.robot_id):
                 if c[2] != self.floor:
-                    touched.add(int(c[2]))
+                    b = int(c[2])
+                    touched.add(b)
+                    any_contact = True
+                    prev_c = contacts.get(b)
+                    pen, force = max(0.0, -float(c[8])), float(c[9])
+                    if prev_c is None:
+                        contacts[b] = ContactSample(k, 1, pen, force, tuple(float(v) for v in c[5][:2]))
+                    else:
+                        contacts[b] = ContactSample(prev_c.first_substep, prev_c.substeps + (prev_c.last != k),
+                                                    max(prev_c.max_penetration_m, pen),
+                                                    max(prev_c.max_normal_force_n, force), prev_c.point_xy, k)
+            contact_substeps += int(any_contact)
+            if self.post_map_groups and self.track_clearance:
+                clearance = np.minimum(clearance, self.post_map_clearance())
             cur = np.array([pos[0], pos[1], yaw_new])
             d = cur[:2] - prev[:2]
             c_, s_ = math.cos(prev[2]), math.sin(prev[2])
             increments[k] = (c_ * d[0] + s_ * d[1], -s_ * d[0] + c_ * d[1], _wrap(cur[2] - prev[2]))
             prev = cur
-        return StepResult(increments=increments, touched=frozenset(touched))
+        return StepResult(increments=increments, touched=frozenset(touched), contacts=contacts,
+                          contact_time_s=contact_substeps * self.physics_dt, post_map_clearance_m=clearance)
 
     def close(self) -> None:
         if self.bc is not None:
@@ -317,9 +373,30 @@ class World:
 
 
 @dataclass(frozen=True)
+class ContactSample:
+    """The robot's contact with one body during one :meth:`World.step`: the first physics
+    sub-step in contact, how many sub-steps, the largest penetration depth and normal force seen
+    (PyBullet's contact distance and normal force), and the first contact point (world x, y)."""
+
+    first_substep: int
+    substeps: int
+    max_penetration_m: float
+    max_normal_force_n: float
+    point_xy: tuple[float, float]
+    last: int = -1  # last sub-step counted (internal)
+
+    def __post_init__(self):
+        if self.last < 0:
+            object.__setattr__(self, "last", self.first_substep)
+
+
+@dataclass(frozen=True)
 class StepResult:
     increments: np.ndarray  # (n, 3) body-frame (dx, dy, dyaw) per physics step
     touched: frozenset = field(default_factory=frozenset)
+    contacts: dict = field(default_factory=dict)  # body id -> ContactSample
+    contact_time_s: float = 0.0  # time in contact with anything but the floor
+    post_map_clearance_m: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (K,) min over the step
 
 
 def _wrap(a: float) -> float:

@@ -1,0 +1,68 @@
+"""How the policy's samples and the selected direction become the controller's waypoint.
+
+§3.3.2 ends: the selected direction d̂_trav "is then supplied to the direction-cost guidance
+... and to the low-level controller". The paper does not say how a *direction* reaches NoMaD's
+PD controller, which tracks a *waypoint* (waypoint ``waypoint_index`` of one sample). Rules:
+
+* ``sample="first"``: NoMaD's explore executes sample 0 (the unguided and point-goal baselines,
+  and the paper's ablation, which has no d̂_trav);
+* ``sample="aligned"``: the sample whose chosen waypoint is best aligned (cosine) with the
+  guidance direction (d̂_trav for the full method);
+* ``heading="selected"``: when the selector deviated from d̂ (``|φ| > 0`` or its fallback), the
+  commanded waypoint keeps the chosen sample's step length but points along d̂_trav, so the
+  controller steers where the selector chose; when it did not deviate the sample's own waypoint
+  is tracked, so the policy's reactive shape is kept on a clear path;
+* ``turn_in_place_deg``: if set, a waypoint more than this many degrees off the robot's
+  heading is turned towards on the spot (v = 0) before driving on.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from odg.errors import OdgError
+
+SAMPLE_RULES = ("first", "aligned")
+HEADING_RULES = ("sample", "selected")
+
+
+@dataclass(frozen=True)
+class Execution:
+    sample: str = "first"
+    heading: str = "sample"
+    turn_in_place_deg: float | None = None
+
+    def __post_init__(self):
+        if self.sample not in SAMPLE_RULES:
+            raise OdgError(f"execution.sample must be one of {', '.join(SAMPLE_RULES)}, got {self.sample!r}")
+        if self.heading not in HEADING_RULES:
+            raise OdgError(f"execution.heading must be one of {', '.join(HEADING_RULES)}, got {self.heading!r}")
+
+    def choose(self, positions_m: np.ndarray, direction: np.ndarray, waypoint_index: int) -> int:
+        """Index of the executed sample."""
+        return choose_sample(positions_m, direction, self.sample, waypoint_index)
+
+    def waypoint(self, positions_m: np.ndarray, direction: np.ndarray, deviated: bool,
+                 waypoint_index: int) -> tuple[int, np.ndarray, bool]:
+        """(executed sample, body-frame waypoint for the PD law, turn in place?)."""
+        k = self.choose(positions_m, direction, waypoint_index)
+        wp = np.asarray(positions_m[k, waypoint_index], dtype=np.float64)
+        if self.heading == "selected" and deviated:
+            d = np.asarray(direction, dtype=np.float64)
+            wp = float(np.hypot(*wp)) * d / max(float(np.hypot(*d)), 1e-12)
+        turn = (self.turn_in_place_deg is not None
+                and abs(math.degrees(math.atan2(wp[1], wp[0]))) > self.turn_in_place_deg)
+        return k, wp, bool(turn)
+
+
+def choose_sample(positions_m: np.ndarray, direction: np.ndarray, rule: str, waypoint_index: int) -> int:
+    """Index of the executed sample: 0 as NoMaD's explore, or the one whose chosen waypoint is
+    best aligned (cosine) with the desired direction."""
+    if rule == "first":
+        return 0
+    wp = positions_m[:, waypoint_index]
+    cos = wp @ direction / (np.linalg.norm(wp, axis=1) + 1e-9)
+    return int(np.argmax(cos))
