@@ -5,7 +5,9 @@
     python run.py -m +sweep=paper hydra/launcher=joblib        # the paper protocol, 2 local workers
 
 Each episode writes ``episode.json``, ``map.npz`` and ``trajectory.png`` into its run dir; a
-rerun skips every episode whose complete record (same config hash) exists.
+rerun skips every episode whose complete record (same config hash) exists. Every config value is
+checked before anything is built (odg/schema.py); in a multirun a bad cell fails alone, with one
+line, and the sweep exits 2 after the other cells ran.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from hydra.core.hydra_config import HydraConfig  # noqa: E402
 from omegaconf import DictConfig, OmegaConf  # noqa: E402
 
 import odg.config  # noqa: E402,F401  (registers resolvers)
-from odg.cli import ensure_writable_dir, guard_cli, user_errors  # noqa: E402
+from odg.cli import cell_failures, ensure_writable_dir, guard_cli, user_errors  # noqa: E402
 from odg.errors import OdgError  # noqa: E402
 
 
@@ -38,7 +40,7 @@ def run(cfg: DictConfig, out_dir: Path) -> dict:
     from odg.config import config_hash
     from odg.factory import build_parts, load_policy
     from odg.eval.episode import prepare_scene, run_episode
-    from odg.eval.records import load_complete_record, write_json_atomic
+    from odg.eval.records import check_record, load_complete_record, remove_stale_temps, write_json_atomic
     from odg.eval.report import build_record, save_outputs
 
     h = config_hash(cfg)
@@ -48,18 +50,21 @@ def run(cfg: DictConfig, out_dir: Path) -> dict:
             print(_line(done) + " (done before: skipped)", flush=True)
             return done
     ensure_writable_dir(out_dir)
+    remove_stale_temps(out_dir)  # .episode.json.*.tmp of a writer killed mid-write
     t0 = time.perf_counter()
     parts = build_parts(cfg)
     policy = load_policy(cfg, parts.robot, parts.settings.rate_hz)
     scene = prepare_scene(parts.layout, int(cfg.path), planner=parts.planner, segmenter=parts.segmenter,
                           mapper=parts.mapper, robot=parts.robot, camera=parts.camera,
-                          physics_hz=parts.settings.physics_hz)
+                          physics_hz=parts.settings.physics_hz, episode_seed=int(cfg.seed))
     try:
         result = run_episode(scene, policy, parts.guidance, parts.selector, parts.settings, seed=int(cfg.seed),
-                             bev=parts.bev, replanner=parts.replanner)
+                             bev=parts.bev, replanner=parts.replanner, memory=parts.memory,
+                             **({} if parts.execution is None else {"execution": parts.execution}))
     finally:
         scene.world.close()
     rec = build_record(cfg, h, scene, result, wall_total_s=time.perf_counter() - t0)
+    check_record(rec)  # the last line of defence: no NaN or inf metric is ever written
     save_outputs(out_dir, rec, scene, plot=bool(cfg.get("plot", True)))
     if cfg.logger.get("wandb"):
         from odg.eval.wandb_log import log_episode
@@ -72,14 +77,23 @@ def run(cfg: DictConfig, out_dir: Path) -> dict:
 
 @hydra.main(version_base="1.3", config_path="conf", config_name="config")
 def main(cfg: DictConfig) -> float:
-    with user_errors():
+    from hydra.types import RunMode
+
+    hc = HydraConfig.get()
+    # a multirun cell that fails prints its line and lets the sweep go on (see odg.cli.user_errors)
+    cell = hc.job.override_dirname if hc.mode == RunMode.MULTIRUN else None
+    with user_errors(cell=cell):
+        from odg.schema import validate_config
         from odg.sim.layout import layout_from_cfg
 
-        layout_from_cfg(cfg.env)  # a bad layout fails fast, before torch and the simulator load
-        rec = run(cfg, Path(HydraConfig.get().runtime.output_dir))
+        validate_config(cfg)  # every value, before any world, torch model or simulator is built
+        layout_from_cfg(cfg.env).path(int(cfg.path))  # a bad layout or path fails fast, before torch loads
+        rec = run(cfg, Path(hc.runtime.output_dir))
         return float(rec["closeness_m"]) if not math.isnan(rec["closeness_m"]) else float("inf")
+    return float("inf")  # this cell failed (its error line is printed); the sweep goes on
 
 
 if __name__ == "__main__":
     guard_cli(ROOT / "conf")
-    main()
+    with cell_failures():  # exit code 2 after a sweep in which a cell failed
+        main()

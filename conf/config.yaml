@@ -6,6 +6,7 @@ defaults:
   - selector: none            # set by the method
   - replanner: none           # set by the method: none = plan once (the paper), onboard = replan
   - execution: sample0        # set by the method: how samples and d̂_trav become the PD waypoint
+  - memory: none              # set by the method: none = per-frame BEV (the paper), rolling = obstacle memory
   - method: odg_full
   - policy: nomad_sim
   - robot: turtlebot4

@@ -14,15 +14,73 @@ def debug_enabled() -> bool:
     return os.environ.get("HYDRA_FULL_ERROR") == "1" or os.environ.get("ODG_DEBUG") == "1"
 
 
+def error_lines(e: OdgError) -> list[str]:
+    """The lines an error prints: one per problem of a config error, else its message."""
+    return list(getattr(e, "lines", None) or [str(e)])
+
+
 @contextlib.contextmanager
-def user_errors():
-    """Turn an :class:`OdgError` into ``error: <message>`` on stderr and exit code 2."""
+def user_errors(cell: str | None = None):
+    """Turn an :class:`OdgError` into ``error: <message>`` on stderr (one line per problem of a
+    :class:`odg.schema.ConfigError`) and exit code 2.
+
+    ``cell`` (a multirun job's overrides) is for a sweep: the error line names the cell, the
+    failure is noted for :func:`cell_failures` and the exception is swallowed, so Hydra goes on
+    with the other cells (the code after the ``with`` block runs instead)."""
     try:
         yield
     except OdgError as e:
         if debug_enabled():
             raise
-        print(f"error: {e}", file=sys.stderr, flush=True)
+        where = f"[{cell}] " if cell is not None else ""
+        for line in error_lines(e):
+            print(f"error: {where}{line}", file=sys.stderr, flush=True)
+        if cell is None:
+            sys.exit(2)
+        note_cell_failure(cell)
+
+
+_FAILED_CELLS_ENV = "ODG_FAILED_CELLS_FILE"
+
+
+def note_cell_failure(cell: str) -> None:
+    """Append a failed cell to the file :func:`cell_failures` set up (inherited by launcher
+    worker processes through the environment); no-op outside it."""
+    path = os.environ.get(_FAILED_CELLS_ENV)
+    if not path:
+        return
+    try:
+        with open(path, "a") as f:
+            f.write(cell.replace("\n", " ") + "\n")
+    except OSError:
+        pass
+
+
+@contextlib.contextmanager
+def cell_failures():
+    """Around a (multi)run: exit code 2 after it if any sweep cell failed. A failed cell does not
+    stop the sweep (see :func:`user_errors`): Hydra runs the others, the results callback writes
+    results.csv from their records, and only then does the process exit non-zero."""
+    import tempfile
+
+    fd, path = tempfile.mkstemp(prefix="odg_failed_cells_", suffix=".txt")
+    os.close(fd)
+    before = os.environ.get(_FAILED_CELLS_ENV)
+    os.environ[_FAILED_CELLS_ENV] = path
+    try:
+        yield
+    finally:
+        try:
+            failed = [ln for ln in Path(path).read_text().splitlines() if ln.strip()]
+        except OSError:
+            failed = []
+        Path(path).unlink(missing_ok=True)
+        if before is None:
+            os.environ.pop(_FAILED_CELLS_ENV, None)
+        else:
+            os.environ[_FAILED_CELLS_ENV] = before
+    if failed:
+        print(f"[sweep] {len(failed)} cell(s) failed (error lines on stderr); the other cells ran", flush=True)
         sys.exit(2)
 
 
@@ -76,6 +134,140 @@ def check_group_choices(argv: list[str], conf_dir: Path) -> str | None:
                 "; for a layout outside the repo add hydra.searchpath=[file:///abs/dir] with /abs/dir/env/<name>.yaml")
             return f"unknown {key} {choice!r}; choose one of: {', '.join(options)}{hint}"
     return None
+
+
+_KNOWN_FLAGS = ("-m", "--multirun")  # the only flags the key check understands; any other: skip it
+_MAX_COMPOSES = 16  # group choices of a sweep checked one at a time (not their product), at most this many
+
+
+def _group_choices(o) -> list[str]:
+    """A group override as one override per choice (a sweep over a group: each of its choices)."""
+    if o.is_delete():
+        return [o.input_line]
+    prefix = "++" if o.is_force_add() else ("+" if o.is_add() else "")
+    name = o.key_or_group + (f"@{o.package}" if o.package else "")
+    if o.is_sweep_override():
+        choices = list(o.sweep_string_iterator())  # glob() needs Hydra's loader: raises
+        if not choices:
+            raise ValueError("empty sweep")
+        return [f"{prefix}{name}={c}" for c in choices]
+    return [o.input_line]
+
+
+def check_override_keys(argv: list[str], conf_dir: Path) -> list[str]:
+    """One line per ``key=value`` (command line, or ``hydra.sweeper.params`` of a multirun) whose
+    key does not exist in the composed config, with the nearest existing keys
+    (:func:`odg.schema.unknown_key_message`) or the option of its group that has it. Checked
+    before Hydra composes, whose message spans several lines and names no alternative.
+
+    The config is composed with Hydra's compose API and the same group choices; for a sweep over
+    groups, with the first choice of each and then with each other choice of one group at a time
+    (Hydra fails on the first cell that lacks the key). Keys under ``hydra.``, added (``+key``)
+    or deleted ones are left to Hydra, and so is anything this pre-check cannot decide (no line)."""
+    if any(a.startswith("-") and a not in _KNOWN_FLAGS for a in argv):
+        return []  # --config-name, --config-dir, ...: another config than conf/config.yaml
+    multirun = any(a in _KNOWN_FLAGS for a in argv)
+    tokens = [a for a in argv if a not in _KNOWN_FLAGS]
+    roots = [conf_dir, *_searchpath_dirs(argv)]
+    try:
+        from hydra import compose, initialize_config_dir
+        from hydra.core.override_parser.overrides_parser import OverridesParser
+        from omegaconf import OmegaConf
+
+        parser = OverridesParser.create()
+
+        def is_group(o) -> bool:
+            g = o.key_or_group
+            return "/" in g or o.package is not None or any((r / g).is_dir() for r in roots)
+
+        def split(ovs):
+            groups, keys, added = {}, [], []  # groups: override's left side -> its choices
+            for o in ovs:
+                k = o.key_or_group
+                if is_group(o):
+                    groups[o.input_line.split("=", 1)[0].lstrip("+~")] = _group_choices(o)
+                elif k.startswith("hydra."):
+                    if k == "hydra.searchpath":
+                        groups[k] = [o.input_line]
+                elif o.is_add() or o.is_force_add():
+                    added.append(k)
+                elif not o.is_delete() and "[" not in k:
+                    keys.append(k)
+            return groups, keys, added
+
+        groups, keys, added = split(parser.parse_overrides(tokens))
+        if not keys and not multirun:
+            return []
+        with initialize_config_dir(config_dir=str(conf_dir.resolve()), version_base="1.3", job_name="odg_check"):
+            def cfg_of(choice: dict) -> dict:
+                cfg = compose("config", overrides=[v[0] for v in choice.values()], return_hydra_config=True)
+                return OmegaConf.to_container(cfg, resolve=False)
+
+            if multirun:  # the sweeper's own params (e.g. +sweep=guidance); the command line wins
+                params = (cfg_of(groups)["hydra"].get("sweeper") or {}).get("params") or {}
+                p_groups, p_keys, p_added = split(parser.parse_overrides([f"{k}={v}" for k, v in params.items()]))
+                groups = {**{k: v for k, v in p_groups.items() if k not in groups}, **groups}
+                keys, added = p_keys + keys, p_added + added
+            keys = [k for k in dict.fromkeys(keys) if not any(k == a or k.startswith(a + ".") for a in added)]
+            if not keys:
+                return []
+            variants = [{k: v[:1] for k, v in groups.items()}]
+            for g, alts in groups.items():
+                variants += [{**variants[0], g: [a]} for a in alts[1:]]
+            trees = [cfg_of(v) for v in variants[:_MAX_COMPOSES]]
+    except Exception:  # noqa: BLE001 - only a pre-check: Hydra reports what it cannot decide
+        return []
+    from odg.schema import config_keys, unknown_key_message
+
+    out = []
+    for k in keys:
+        for tree in trees:
+            if _key_exists(tree, k):
+                continue
+            choices = tree.get("hydra", {}).get("runtime", {}).get("choices", {})
+            tree = {n: v for n, v in tree.items() if n != "hydra"}
+            group = k.split(".", 1)[0]
+            others = _options_with_key(k, roots) if "." in k else []
+            if others and choices.get(group) not in others:
+                out.append(f"unknown key {k} with {group}={choices.get(group)}; it exists with "
+                           + " or ".join(f"{group}={o}" for o in others))
+            else:
+                out.append(unknown_key_message(k, config_keys(tree)))
+            break
+    return out
+
+
+def _key_exists(tree, key: str) -> bool:
+    node = tree
+    for part in key.split("."):
+        if isinstance(node, dict) and part in node:
+            node = node[part]
+        elif isinstance(node, list) and part.isdigit() and int(part) < len(node):
+            node = node[int(part)]
+        else:
+            return False
+    return True
+
+
+def _options_with_key(key: str, roots: list[Path]) -> list[str]:
+    """Options of the group ``key`` starts with whose YAML holds the rest of ``key``
+    (``selector.num_headings`` -> ``traversability``); options in another package are skipped."""
+    import yaml
+
+    group, rest = key.split(".", 1)
+    found: list[str] = []
+    for r in roots:
+        d = r / group
+        for f in sorted(d.glob("*.yaml")) if d.is_dir() else []:
+            try:
+                text = f.read_text()
+                if "@package" in "".join(text.splitlines(True)[:3]):
+                    continue
+                if _key_exists(yaml.safe_load(text) or {}, rest) and f.stem not in found:
+                    found.append(f.stem)
+            except Exception:  # noqa: BLE001 - a broken option is reported when chosen
+                continue
+    return found
 
 
 def _static_dir_prefix(value: str) -> Path | None:
@@ -145,16 +337,21 @@ def ensure_writable_dir(out_dir: Path) -> None:
 
 
 def guard_cli(conf_dir: Path) -> None:
-    """Exit with one line for an unknown config-group choice on the command line, or for an
-    output dir that cannot be written (checked before Hydra creates it)."""
+    """Exit with one line for an unknown config-group choice on the command line, for each
+    ``key=value`` whose key does not exist (with the nearest keys), or for an output dir that
+    cannot be written (checked before Hydra creates it)."""
     if debug_enabled():
         return
     argv = sys.argv[1:]
     if any(a in ("-h", "--help", "--hydra-help", "--version", "--cfg", "-c", "--info", "-i",
                  "--shell-completion", "-sc") or a.startswith(("--cfg=", "--info=")) for a in argv):
         msg = check_group_choices(argv, conf_dir)  # nothing is written: skip the dir check
+        msgs = [msg] if msg else []
     else:
-        msg = check_group_choices(argv, conf_dir) or check_output_dir(argv, conf_dir)
-    if msg is not None:
-        print(f"error: {msg}", file=sys.stderr, flush=True)
+        msg = check_group_choices(argv, conf_dir)
+        msgs = [msg] if msg else (check_override_keys(argv, conf_dir)
+                                  or [m for m in [check_output_dir(argv, conf_dir)] if m])
+    if msgs:
+        for m in msgs:
+            print(f"error: {m}", file=sys.stderr, flush=True)
         sys.exit(2)

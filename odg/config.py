@@ -40,6 +40,7 @@ _NON_RESULT_KEYS = ("hydra", "logger", "resume", "plot", "sweep_name")
 # groups added after records existed, whose default option changes nothing: left out of the hash
 # when at that option, so adding the group does not invalidate finished episodes
 _NEUTRAL_DEFAULTS = {"replanner": "odg.planning.replan.NoReplanner"}
+_NEUTRAL_EMPTY = ("memory",)  # groups whose default option is empty (nothing added)
 
 
 def config_hash(cfg: DictConfig) -> str:
@@ -50,6 +51,9 @@ def config_hash(cfg: DictConfig) -> str:
     for k, target in _NEUTRAL_DEFAULTS.items():
         if k in node and (node[k] is None or (isinstance(node[k], dict) and node[k].get("_target_") == target
                                               and len(node[k]) == 1)):
+            node.pop(k)
+    for k in _NEUTRAL_EMPTY:
+        if k in node and not node[k]:
             node.pop(k)
     blob = json.dumps(node, sort_keys=True, default=str)
     return hashlib.sha256(blob.encode()).hexdigest()[:16]

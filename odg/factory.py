@@ -31,6 +31,7 @@ class Parts:
     settings: Any
     replanner: Any = None  # None: plan once (the paper)
     execution: Any = None  # None: NoMaD's sample 0
+    memory: Any = None  # None: per-frame BEV (the paper)
 
 
 def instantiate_part(node: DictConfig, group: str) -> Any:
@@ -71,6 +72,7 @@ def build_parts(cfg: DictConfig) -> Parts:
         settings=settings,
         replanner=None if cfg.get("replanner") is None else instantiate_part(cfg.replanner, "replanner"),
         execution=None if cfg.get("execution") is None else instantiate_part(cfg.execution, "execution"),
+        memory=instantiate_part(cfg.memory, "memory") if cfg.get("memory") else None,
     )
 
 

@@ -13,7 +13,7 @@ from odg.factory import build_parts
 
 ROOT = Path(__file__).resolve().parents[1]
 CONF = ROOT / "conf"
-GROUPS = ("env", "method", "guidance", "selector", "replanner", "execution", "policy", "robot", "camera", "mapper",
+GROUPS = ("env", "method", "guidance", "selector", "replanner", "execution", "memory", "policy", "robot", "camera", "mapper",
           "planner", "segmenter", "logger", "episode")
 
 TRAV = "odg.selection.traversability.TraversabilitySelector"
@@ -27,6 +27,7 @@ METHODS = {
     "odg_full": (DIRECTION, TRAV, ("aligned", "selected")),  # d̂_trav to guidance and controller (§3.3.2)
     "odg_full_guidance_only": (DIRECTION, TRAV, ("first", "sample")),  # the earlier reading of §3.3.2
     "odg_replan": (DIRECTION, TRAV, ("aligned", "selected")),  # odg_full + replanning (beyond the paper)
+    "odg_plus": (DIRECTION, "odg.selection.graded.GradedTraversabilitySelector", ("aligned", "selected")),
 }
 
 

@@ -193,7 +193,7 @@ def test_checkpoint_of_another_architecture(tiny_conf_dir, bad_checkpoints, tmp_
 def test_bad_budget_cli(tiny_conf_dir, tiny_checkpoint, tmp_path):
     # one end to end (each costs a torch import); zero/negative budget and rate in-process below
     r = run_cli(_args(tiny_conf_dir, tiny_checkpoint, tmp_path, "episode.time_budget_s=0"))
-    one_line_error(r, "episode.time_budget_s", "must be > 0", "got 0")
+    one_line_error(r, "episode.time_budget_s=0", "must be > 0")  # odg/schema.py, before EpisodeSettings
     assert not (tmp_path / "run" / "episode.json").exists()
 
 
@@ -206,6 +206,121 @@ def test_bad_budget_or_rate_settings(kw, field):
     with pytest.raises(OdgError, match=f"episode.{field} must be > 0") as ei:
         EpisodeSettings(**kw)
     assert "\n" not in str(ei.value)
+
+
+# ----------------------------------------------------------------------------- config values (odg/schema.py)
+
+# the issue's cases: python run.py method=odg_full env=randobs <override> -> this stderr line, exit 2
+BAD_CONFIG = {
+    "seed=-1": "error: seed=-1: must be an integer in [0, 2^32)",
+    "policy.num_samples=0": "error: policy.num_samples=0: must be an integer >= 1",
+    "robot.max_v=0": "error: robot.max_v=0: must be > 0 (m/s)",
+    "camera.width=0": "error: camera.width=0: must be an integer >= 1 (px)",
+    "guidance.weight=nan": "error: guidance.weight=nan: must be a finite number >= 0",
+    "mapper.resolution=-0.05": ("error: unknown key mapper.resolution; did you mean mapper.overhead.resolution or "
+                                "mapper.bev.resolution?"),
+}
+
+
+@pytest.mark.parametrize("override", list(BAD_CONFIG))
+def test_bad_config_value(override, tmp_path):
+    r = run_cli(["run.py", "method=odg_full", "env=randobs", override, f"hydra.run.dir={tmp_path / 'run'}"])
+    line = one_line_error(r, override.split("=")[0])
+    assert r.returncode == 2
+    assert line == BAD_CONFIG[override]
+    assert not (tmp_path / "run" / "episode.json").exists()
+    if "unknown key" in line:
+        assert not (tmp_path / "run").exists()  # refused before Hydra composed or made anything
+
+
+def test_several_bad_config_values_one_line_each(tmp_path):
+    r = run_cli(["run.py", "seed=-1", "robot.max_v=0", f"hydra.run.dir={tmp_path / 'run'}"])
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert sorted(ln for ln in r.stderr.splitlines() if ln.strip()) == [
+        "error: robot.max_v=0: must be > 0 (m/s)", "error: seed=-1: must be an integer in [0, 2^32)"]
+
+
+@pytest.mark.parametrize("var", ["ODG_DEBUG", "HYDRA_FULL_ERROR"])
+def test_bad_config_value_traceback_on_request(var, tmp_path):
+    env = {**os.environ, "WANDB_MODE": "disabled", "HYDRA_FULL_ERROR": "0", var: "1"}
+    r = subprocess.run([sys.executable, "run.py", "robot.max_v=0", f"hydra.run.dir={tmp_path / 'run'}"], cwd=ROOT,
+                       env=env, capture_output=True, text=True, timeout=120)
+    assert r.returncode != 0
+    assert "Traceback" in r.stderr and "ConfigError" in r.stderr and "robot.max_v=0: must be > 0 (m/s)" in r.stderr
+
+
+@pytest.mark.parametrize("launcher", ["basic", "joblib"])
+def test_sweep_with_a_bad_cell_runs_the_others(launcher, tiny_conf_dir, tiny_checkpoint, tmp_path):
+    """The bad cell (first in the sweep) fails with one line naming the cell; the good one runs,
+    its record and results.csv are written, and the sweep exits 2 at its end."""
+    import csv
+    import json
+
+    sweep = tmp_path / "sweep"
+    extra = ["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"] if launcher == "joblib" else []
+    r = run_cli(["run.py", "-m", f"hydra.searchpath=[file://{tiny_conf_dir}]", "env=tiny",
+                 f"policy.checkpoint={tiny_checkpoint}", "episode.time_budget_s=0.5", "plot=false",
+                 f"hydra.sweep.dir={sweep}", "seed=-1,0", *extra])
+    assert r.returncode == 2, (r.stdout[-2000:], r.stderr[-2000:])
+    line = one_line_error(r, "seed=-1: must be an integer in [0, 2^32)")
+    assert line.startswith("error: [") and "seed=-1]" in line  # names the cell
+    recs = [json.loads(p.read_text()) for p in sweep.glob("*/episode.json")]
+    assert [rec["seed"] for rec in recs] == [0] and recs[0]["complete"] is True
+    with open(sweep / "results.csv") as f:
+        assert [row["seed"] for row in csv.DictReader(f)] == ["0"]
+    assert "[sweep] 1 cell(s) failed" in r.stdout
+
+
+# ----------------------------------------------------------------------------- records
+
+
+def test_record_with_a_nonfinite_metric_is_refused(tmp_path):
+    from odg.errors import OdgError
+    from odg.eval.records import check_record, load_complete_record, write_json_atomic
+
+    rec = {"method": "m", "success": False, "closeness_m": float("nan"), "spl": 0.5, "steps": 3,
+           "min_clearance_m": None, "log": {"clearance_m": [float("inf")]}}  # nested: a diagnostic
+    with pytest.raises(OdgError) as ei:
+        check_record(rec)
+    assert "closeness_m=nan" in str(ei.value) and "episode.json not written" in str(ei.value)
+    assert "\n" not in str(ei.value)
+    with pytest.raises(OdgError, match="spl=inf"):
+        check_record({**rec, "closeness_m": 1.0, "spl": float("inf")})
+    check_record({**rec, "closeness_m": 1.0})
+    # a record with a NaN metric written before this check is not a finished episode
+    write_json_atomic(tmp_path / "episode.json", {**rec, "complete": True, "config_hash": "h"})
+    assert load_complete_record(tmp_path, "h") is None
+    write_json_atomic(tmp_path / "episode.json", {**rec, "closeness_m": 1.0, "complete": True, "config_hash": "h"})
+    assert load_complete_record(tmp_path, "h")["closeness_m"] == 1.0
+
+
+def test_remove_stale_temps(tmp_path):
+    import tempfile
+    from pathlib import Path
+
+    from odg.eval.records import remove_stale_temps, write_json_atomic
+
+    stale = []
+    for _ in range(2):  # what write_json_atomic leaves when killed before its rename
+        fd, name = tempfile.mkstemp(prefix=".episode.json.", suffix=".tmp", dir=tmp_path)
+        os.close(fd)
+        stale.append(Path(name))
+    write_json_atomic(tmp_path / "episode.json", {"complete": True})
+    keep = [tmp_path / "episode.json", tmp_path / ".map.tmp.npz", tmp_path / "other.tmp", tmp_path / ".x.json.a.tmp"]
+    for p in keep[1:]:
+        p.write_text("")
+    assert sorted(remove_stale_temps(tmp_path)) == sorted(stale)
+    assert not any(p.exists() for p in stale) and all(p.exists() for p in keep)
+    assert remove_stale_temps(tmp_path / "missing") == []
+
+
+def test_stale_temp_removed_when_the_episode_runs(tiny_conf_dir, tiny_checkpoint, tmp_path):
+    run_dir = tmp_path / "run"
+    run_dir.mkdir()
+    (run_dir / ".episode.json.k1ll3d.tmp").write_text('{"complete": tr')
+    r = run_cli(_args(tiny_conf_dir, tiny_checkpoint, tmp_path, "plot=false"))
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert (run_dir / "episode.json").exists() and not list(run_dir.glob(".episode.json.*.tmp"))
 
 
 # ----------------------------------------------------------------------------- output dir

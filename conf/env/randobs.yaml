@@ -7,5 +7,6 @@ defaults:
 name: randobs
 post_map_obstacles:
   fixed: []
+  reseed_per_episode: false   # true: re-drawn per episode from (random.seed, episode seed)
   random: {count: 3, seed: 0, near_path: true, min_clearance_to_start_goal: 0.8,
            size_range: [0.35, 0.5], height_range: [0.4, 0.8], lateral_offset: 0.08}

@@ -3,9 +3,10 @@
 # the four methods on Env-RandObs, paths 1-3, seeds 0-1, at four noise levels = 96 episodes.
 #   python run.py -m +sweep=odometry_noise hydra/launcher=joblib hydra.launcher.n_jobs=2
 #   python runners/odometry_figure.py multirun/odometry_noise
-# One knob k scales the whole noise model (odg/sim/odometry.py): per step, translation error
-# std k per metre travelled, heading error std k per radian turned, heading drift std k rad per
-# metre. Range: k = 0 is the paper's exact pose; k = 0.02 (2 % of distance, ~1.1 deg/m) is
+# One knob k scales the whole noise model (odg/sim/odometry.py): per episode (drawn once from
+# the seed), a distance scale error of std k (translation error std k per metre travelled), a
+# rotation scale error of std k (heading error std k per radian turned) and a heading drift of
+# std k rad per metre travelled; they hold at any physics rate (tests/test_odometry.py). Range: k = 0 is the paper's exact pose; k = 0.02 (2 % of distance, ~1.1 deg/m) is
 # typical of calibrated wheel odometry on hard office floors (UMBmark-style tests report errors
 # of a few per cent of the distance travelled, Borenstein & Feng 1996); k = 0.05 (5 %, ~2.9
 # deg/m) is uncalibrated or worn wheels; k = 0.1 (10 %, ~5.7 deg/m) is wheel slip on carpet or
@@ -21,7 +22,7 @@ episode:
 hydra:
   sweeper:
     params:
-      method: nomad,navidiffusor,odg_noca,odg_full
+      method: nomad,navidiffusor,odg_noca,odg_full,odg_plus
       env: randobs
       path: 1,2,3
       seed: 0,1

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 import time
 from collections import defaultdict
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable
 
 import numpy as np
@@ -101,6 +101,15 @@ class Scene:
         return np.asarray(self.layout.path(self.path_index).goal, dtype=np.float64)
 
 
+def reseeded(layout: Layout, episode_seed: int) -> Layout:
+    """``layout`` whose random post-map obstacles are seeded by the episode too, if it asks for it."""
+    pm = layout.post_map_obstacles
+    if not pm.reseed_per_episode or pm.random.count == 0:
+        return layout
+    seed = int(np.random.SeedSequence([int(pm.random.seed), int(episode_seed)]).generate_state(1)[0])
+    return replace(layout, post_map_obstacles=replace(pm, random=replace(pm.random, seed=seed)))
+
+
 def build_map(world: World, mapper: Callable = overhead_occupancy) -> tuple[list[DepthFrame], OccupancyGrid]:
     """Capture every overhead camera once and fuse their grids over the room (+ walls)."""
     room = world.layout.room
@@ -120,9 +129,13 @@ def prepare_scene(
     robot: RobotSpec = RobotSpec(),
     camera: OnboardCameraSpec = OnboardCameraSpec(),
     physics_hz: float = 60.0,
+    episode_seed: int = 0,
 ) -> Scene:
-    """World, overhead map, plans, segmentation, post-map obstacles and ℓ for one episode."""
+    """World, overhead map, plans, segmentation, post-map obstacles and ℓ for one episode.
+    With ``post_map_obstacles.reseed_per_episode`` the random obstacles are drawn from
+    ``(random.seed, episode_seed)`` instead of ``random.seed`` alone."""
     layout.path(path_index)  # validates the index
+    layout = reseeded(layout, episode_seed)
     tm = {}
     t0 = time.perf_counter()
     world = World(layout, robot=robot, onboard=camera, physics_hz=physics_hz)
@@ -218,11 +231,13 @@ def run_episode(
     bev: Callable = traversability_bev,
     replanner=None,
     execution: Execution = Execution(),
+    memory=None,
 ) -> EpisodeResult:
     """The 4 Hz control loop of DESIGN §1 on a prepared scene. ``replanner`` (default
     :class:`~odg.planning.replan.NoReplanner`: plan once, as the paper) may replace the path;
     ``execution`` turns the samples and d̂_trav into the controller's waypoint (default: NoMaD's
-    sample 0)."""
+    sample 0); ``memory`` (default None: the paper's per-frame BEV) adds past frames registered
+    by odometry (:class:`~odg.mapping.obstacle_memory.ObstacleMemory`)."""
     world = scene.world
     robot = world.robot_spec
     dt = 1.0 / settings.rate_hz
@@ -236,6 +251,8 @@ def run_episode(
     tracker = ActiveWaypointTracker(scene.segmentation.points, scene.segmentation.breakpoints)
     gen = torch.Generator().manual_seed(int(seed))
     policy.reset()
+    if memory is not None:
+        memory.reset(odo.pose)
     replanner = NoReplanner() if replanner is None else replanner
     replanner.reset(scene.grid, scene.segmentation, goal, scene.planner, scene.segmenter)
     replanning = bool(getattr(replanner, "active", True))  # NoReplanner: not called at all
@@ -260,6 +277,8 @@ def run_episode(
         with clock("bev_select"):
             grid = bev(frame.depth.depth, frame.depth.intrinsics, frame.depth.calibration,
                        robot_radius=robot.radius) if make_bev else None  # BEV traversability map
+            if memory is not None and grid is not None:  # + past frames by odometry (beyond the paper)
+                grid = memory.update(grid, pose, (steps - 1) * dt, robot.radius)
             sel = selector.select(grid, d_hat) if needs_bev else None  # d̂_trav (Eq. 7)
         direction = d_hat if sel is None else sel.direction
         fallback = bool(sel is not None and sel.fallback)

@@ -65,6 +65,8 @@ def build_record(cfg: DictConfig, config_hash: str, scene: Scene, result: Episod
         "headings_deg": [float(h) for h in np.degrees(scene.segmentation.headings)],
         "post_map_obstacles": [o.footprint().tolist() for o in scene.post_map],
         "post_map_heights": [float(o.height) for o in scene.post_map],
+        "obstacles_reseeded": bool(scene.layout.post_map_obstacles.reseed_per_episode
+                                   and scene.layout.post_map_obstacles.random.count > 0),
         "stage_ms": result.stage_ms,
         "scene_timings_s": scene.timings,
         "log": result.log,

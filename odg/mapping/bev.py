@@ -33,6 +33,15 @@ class BEVGrid:
     states: np.ndarray
     resolution: float
     origin_xy: tuple[float, float]
+    floor: np.ndarray | None = None  # (rows, cols) bool: observed floor in this frame
+    obstacle_raw: np.ndarray | None = None  # (rows, cols) bool: obstacle points before inflation
+
+    def cell_centres(self) -> tuple[np.ndarray, np.ndarray]:
+        """Body-frame (x, y) of every cell centre, each (rows, cols)."""
+        rows, cols = self.shape
+        xs = self.origin_xy[0] + (np.arange(cols) + 0.5) * self.resolution
+        ys = self.origin_xy[1] + (np.arange(rows) + 0.5) * self.resolution
+        return np.broadcast_to(xs[None, :], (rows, cols)), np.broadcast_to(ys[:, None], (rows, cols))
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -97,8 +106,16 @@ def traversability_bev(
     floor[flat[inside & (np.abs(h) < tau_f)]] = True
     obst[flat[inside & (h > z_min) & (h < z_max)]] = 1
 
-    inflated = cv2.dilate(obst.reshape(rows, cols), inflation_kernel(robot_radius + margin, resolution))
-    states = np.full((rows, cols), UNKNOWN, dtype=np.int8)
-    states[floor.reshape(rows, cols)] = FREE
+    floor, obst = floor.reshape(rows, cols), obst.reshape(rows, cols)
+    return BEVGrid(states=three_state(floor, obst, robot_radius + margin, resolution), resolution=float(resolution),
+                   origin_xy=origin, floor=floor, obstacle_raw=obst.astype(bool))
+
+
+def three_state(floor: np.ndarray, obstacle: np.ndarray, inflation_m: float, resolution: float) -> np.ndarray:
+    """FREE where floor was observed, OBSTACLE within ``inflation_m`` of an obstacle cell (wins),
+    UNKNOWN elsewhere."""
+    inflated = cv2.dilate(obstacle.astype(np.uint8), inflation_kernel(inflation_m, resolution))
+    states = np.full(floor.shape, UNKNOWN, dtype=np.int8)
+    states[floor] = FREE
     states[inflated.astype(bool)] = OBSTACLE
-    return BEVGrid(states=states, resolution=float(resolution), origin_xy=origin)
+    return states

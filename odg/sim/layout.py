@@ -91,6 +91,9 @@ class PostMapObstacles:
     fixed: tuple[Obstacle, ...] = ()
     random: RandomObstacles = field(default_factory=RandomObstacles)
     mass: float = 1.5  # kg per obstacle: light enough for the robot to push (a bin, a bag); 0 = immovable
+    # True: the random obstacles are re-drawn for every episode from (random.seed, episode seed),
+    # within the same rules, so seeds are replicates of the scene, not reruns of one placement
+    reseed_per_episode: bool = False
 
 
 @dataclass(frozen=True)
@@ -235,6 +238,9 @@ def parse_layout(node: Mapping, source: str = "<layout>") -> Layout:
         height_range=ctx.vec(rnode.get("height_range", rdef.height_range), 2, "post_map_obstacles.random.height_range", positive=True),
         lateral_offset=ctx.number(rnode.get("lateral_offset", rdef.lateral_offset), "post_map_obstacles.random.lateral_offset", nonneg=True),
     )
+    reseed = pm.get("reseed_per_episode", False) if isinstance(pm, Mapping) else False
+    if not isinstance(reseed, bool):
+        raise LayoutError(f"{source}: post_map_obstacles.reseed_per_episode must be true or false, got {reseed!r}")
     mass = ctx.number(pm.get("mass", PostMapObstacles.mass) if isinstance(pm, Mapping) else PostMapObstacles.mass,
                       "post_map_obstacles.mass", nonneg=True)
 
@@ -283,7 +289,7 @@ def parse_layout(node: Mapping, source: str = "<layout>") -> Layout:
             raise ctx.fail(w, "width and height_px must be > 0")
     return Layout(
         name=name, room=room, furniture=furniture, paths=tuple(paths),
-        post_map_obstacles=PostMapObstacles(fixed=fixed, random=random, mass=mass),
+        post_map_obstacles=PostMapObstacles(fixed=fixed, random=random, mass=mass, reseed_per_episode=reseed),
         overhead_cameras=tuple(cams), source=source,
     )
 

@@ -1,0 +1,12 @@
+# Eq. 7 with a graded hard rule (beyond the paper; odg/selection/graded.py): the paper's values,
+# and when no heading is admissible within L_n = 1.2 m the rule is retried at shorter near
+# ranges (0.9, 0.6, 0.4 m: the distance of 3, 2 and ~1.3 control cycles at max_v) before the
+# longest-free-ray fallback.
+_target_: odg.selection.graded.GradedTraversabilitySelector
+num_headings: 37
+fan_deg: 90
+horizon: 2.0
+near_range: 1.2
+rail_offset: 0.15
+unknown_weight_deg: 25
+shorter_ranges: [0.9, 0.6, 0.4]

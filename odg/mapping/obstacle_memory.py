@@ -1,0 +1,78 @@
+"""Obstacle memory for the onboard BEV (beyond the paper): past frames registered by odometry.
+
+The paper's traversability map (§3.3.2) is per frame: an obstacle that leaves the 70° field of
+view, or comes closer than the depth gate, reads UNKNOWN at once, and Eq. 7 admits unknown
+headings. On our randobs runs that is the largest cause of collisions (``runners/collisions.py``:
+the selector swings back onto an obstacle it has just passed). This memory keeps, in the
+odometry frame, when each cell was last seen as an obstacle point and as floor (Nav2's obstacle
+layer: marking, and clearing where the floor is seen again), and renders it back into the
+current body-frame BEV, so the selector sees what the robot saw in the last ``memory_s``
+seconds:
+
+* remembered obstacle: last seen as obstacle within ``memory_s`` and not seen as floor since;
+* remembered floor: seen as floor within ``memory_s``;
+* the current frame wins where it observes a cell; remembered obstacles are then inflated by the
+  same ``robot_radius + margin`` as §3.3.2's BEV (:func:`odg.mapping.bev.three_state`).
+
+The memory grid is a fixed square of ``size_m`` centred at the start pose (observations beyond
+it are dropped), at the BEV's resolution. Pure numpy.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from odg.mapping.bev import BEVGrid, three_state
+
+
+class ObstacleMemory:
+    def __init__(self, memory_s: float = 10.0, size_m: float = 30.0, margin: float = 0.05) -> None:
+        if not memory_s > 0 or not size_m > 0:
+            raise ValueError(f"memory_s and size_m must be > 0, got {memory_s}, {size_m}")
+        self.memory_s, self.size_m, self.margin = float(memory_s), float(size_m), float(margin)
+        self._obst_t = self._free_t = None
+
+    def reset(self, start_pose, resolution: float = 0.05) -> None:
+        self.resolution = float(resolution)
+        n = int(math.ceil(self.size_m / self.resolution))
+        self._n = n
+        self._origin = np.asarray(start_pose[:2], dtype=np.float64) - n * self.resolution / 2
+        self._obst_t = np.full((n, n), -np.inf, dtype=np.float64)
+        self._free_t = np.full((n, n), -np.inf, dtype=np.float64)
+
+    def _index(self, bx: np.ndarray, by: np.ndarray, pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        wx = pose[0] + c * bx - s * by
+        wy = pose[1] + s * bx + c * by
+        col = np.floor((wx - self._origin[0]) / self.resolution).astype(np.int64)
+        row = np.floor((wy - self._origin[1]) / self.resolution).astype(np.int64)
+        ok = (row >= 0) & (row < self._n) & (col >= 0) & (col < self._n)
+        return row, col, ok
+
+    def update(self, bev: BEVGrid, pose, t_s: float, robot_radius: float) -> BEVGrid:
+        """Register ``bev`` (one frame, body frame) at odometry ``pose`` and time ``t_s``; return
+        the BEV the selector should use: this frame plus what is remembered."""
+        if bev.floor is None or bev.obstacle_raw is None:
+            raise ValueError("the BEV carries no raw layers (floor, obstacle_raw); use odg.mapping.bev")
+        if self._obst_t is None or abs(bev.resolution - self.resolution) > 1e-12:
+            self.reset(pose, bev.resolution)
+        bx, by = bev.cell_centres()
+        row, col, ok = self._index(bx, by, pose)
+        cur_obst, cur_floor = bev.obstacle_raw, bev.floor & ~bev.obstacle_raw
+        m = ok & cur_obst
+        self._obst_t[row[m], col[m]] = t_s
+        m = ok & cur_floor
+        self._free_t[row[m], col[m]] = t_s  # clearing: the floor is seen there now
+        r, c = np.where(ok, row, 0), np.where(ok, col, 0)
+        ot, ft = self._obst_t[r, c], self._free_t[r, c]
+        fresh = t_s - self.memory_s
+        mem_obst = ok & (ot >= fresh) & (ot > ft)
+        mem_floor = ok & (ft >= fresh) & ~mem_obst
+        seen = cur_obst | cur_floor
+        obst = cur_obst | (mem_obst & ~seen)
+        floor = cur_floor | (mem_floor & ~seen)
+        states = three_state(floor, obst, robot_radius + self.margin, bev.resolution)
+        return BEVGrid(states=states, resolution=bev.resolution, origin_xy=bev.origin_xy, floor=floor,
+                       obstacle_raw=obst)
