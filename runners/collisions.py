@@ -50,15 +50,19 @@ def summary_markdown(records: list[dict]) -> str:
             f"| {np.median(clear) if clear else float('nan'):.3f} "
             f"| {np.mean([r.get('obstacle_displacement_m', 0.0) for r in rs]):.3f} |")
     lines += ["", "## Causes of post-map collisions (contact onsets; one cause each)", "",
-              "| method | " + " | ".join(CAUSES) + " | total |", "|" + "---|" * (len(CAUSES) + 2)]
+              "| method | " + " | ".join(CAUSES) + " | total | flip-flop | hidden at onset |",
+              "|" + "---|" * (len(CAUSES) + 4)]
     cases_all = []
     for m in methods:
         counts, cases = breakdown(by_method[m])
         cases_all += cases
-        lines.append(f"| {m} | " + " | ".join(str(counts[c]) for c in CAUSES) + f" | {sum(counts.values())} |")
+        lines.append(f"| {m} | " + " | ".join(str(counts[c]) for c in CAUSES) + f" | {sum(counts.values())} "
+                     f"| {sum(c.flip_flop for c in cases)} | {sum(c.hidden_at_onset for c in cases)} |")
     lines += ["", "Contact counts are onsets per body (a continued contact is one); CR is the paper's (any "
               "contact). Impact: penetration >= 5 mm, normal force >= 20 N or the body pushed >= 2 cm "
-              "(odg/eval/contacts.py); otherwise a graze."]
+              "(odg/eval/contacts.py); otherwise a graze. Causes and flags: odg/analysis/collision_causes.py "
+              "(flip-flop: the selected side of d̂ changed >= 2 times in the 8 steps before contact; hidden at "
+              "onset: the obstacle was beside the robot or inside the 0.3 m depth gate when the contact began)."]
     return "\n".join(lines) + "\n", cases_all
 
 

@@ -111,3 +111,19 @@ def test_graded_selector_admits_at_a_shorter_range_where_the_paper_falls_back():
     clear = _bev(floor_everywhere=True)
     s = g.select(clear, d)  # a clear frame: the paper's rule decides, unchanged
     assert g.last_range == 1.2 and s.phi_deg == TraversabilitySelector().select(clear, d).phi_deg == 0.0
+
+
+def test_side_switch_cost_keeps_the_side_the_selector_chose():
+    d = np.array([1.0, 0.0])
+    # an obstacle ahead at 0.8 m reaching further right (-y) than left: the left is the cheaper side
+    bev = _bev([(0.8, y) for y in np.arange(-0.35, 0.151, 0.05)], floor_everywhere=True)
+    mirrored = _bev([(0.8, -y) for y in np.arange(-0.35, 0.151, 0.05)], floor_everywhere=True)
+    paper = TraversabilitySelector()
+    assert paper.select(bev, d).phi_deg > 0 and paper.select(mirrored, d).phi_deg < 0  # per frame: flips
+    g = GradedTraversabilitySelector(side_switch_deg=45.0)
+    assert g.select(bev, d).phi_deg > 0
+    assert g.select(mirrored, d).phi_deg > 0  # kept its side: the switch costs 45 deg more
+    g.select(_bev(floor_everywhere=True), d)  # d̂ clear again: the side is forgotten
+    assert g.select(mirrored, d).phi_deg < 0
+    g.reset()
+    assert g._side == 0

@@ -10,3 +10,7 @@ near_range: 1.2
 rail_offset: 0.15
 unknown_weight_deg: 25
 shorter_ranges: [0.9, 0.6, 0.4]
+# Hysteresis: after deviating to one side of d̂, the other side costs 45 deg more until d̂ itself
+# is clear again. 45 deg > the 27 deg the robot turns in one cycle at max_w = 1.9 rad/s, so one
+# cycle's rotation (which moves the turned-away side out of view) cannot flip the choice alone.
+side_switch_deg: 45

@@ -4,7 +4,8 @@ For every contact event with a post-map obstacle, the ``window`` control steps b
 are examined from the record alone (true poses, the obstacle's footprint, the per-step log of
 the selector and the executed waypoint) and the camera's geometry in the record's config:
 
-* **in view** at a step: some point of the obstacle's footprint outline, at some height in the
+* **in view** at a step: some point of the obstacle's footprint outline (on an edge facing the
+  camera: a convex obstacle hides its far side), at some height in the
   BEV obstacle band (``mapper.bev.z_min`` up to the obstacle's top), lies inside the onboard
   camera's frustum (horizontal and vertical field of view) beyond the depth gate ``D_MIN`` and
   inside the BEV grid (3 m ahead, ±3 m);
@@ -23,6 +24,11 @@ Each collision gets one cause, the first that applies:
    than ``follow_tol_deg`` away from the selected direction at most of the last steps;
 6. ``deviation_too_small``: the selector deviated and the controller followed it, and still the
    body touched (a side swipe, or a turn begun too late).
+
+Two flags are counted beside the cause (not exclusive): ``flip_flop`` (the selected side of d̂,
+the sign of φ, changed at least twice in the window: the per-frame selector alternating between
+the two sides of the obstacle) and ``hidden_at_onset`` (the obstacle was not in view at the
+step the contact began: beside the robot or inside the depth gate).
 """
 
 from __future__ import annotations
@@ -65,13 +71,21 @@ class Camera:
                    bev_half_width=float(ext[1]), z_min=float(bev.get("z_min", 0.1)))
 
 
-def _outline(footprint: np.ndarray, spacing: float = 0.02) -> np.ndarray:
-    """Points every ``spacing`` metres along the closed polygon ``footprint`` (K, 2)."""
+def _outline(footprint: np.ndarray, eye_xy, spacing: float = 0.02) -> np.ndarray:
+    """Points every ``spacing`` metres along the edges of the convex polygon ``footprint`` (K, 2)
+    that face ``eye_xy`` (the others are hidden behind the obstacle itself); (0, 2) if none."""
     fp = np.asarray(footprint, dtype=np.float64)
-    pts = []
+    centre = fp.mean(axis=0)
+    pts = [np.zeros((0, 2))]
     for a, b in zip(fp, np.roll(fp, -1, axis=0)):
-        n = max(1, int(math.ceil(np.hypot(*(b - a)) / spacing)))
-        pts.append(a + (b - a) * np.linspace(0, 1, n, endpoint=False)[:, None])
+        e = b - a
+        normal = np.array([e[1], -e[0]])
+        if normal @ ((a + b) / 2 - centre) < 0:
+            normal = -normal  # outward
+        if normal @ (np.asarray(eye_xy) - (a + b) / 2) <= 0:
+            continue  # the edge faces away from the camera
+        n = max(1, int(math.ceil(np.hypot(*e) / spacing)))
+        pts.append(a + e * np.linspace(0, 1, n + 1)[:, None])
     return np.concatenate(pts)
 
 
@@ -80,7 +94,8 @@ def visibility(pose, footprint: np.ndarray, top: float, cam: Camera) -> str:
     the depth gate) or ``far`` (beyond the BEV grid / above or below the frustum)."""
     x, y, yaw = pose
     c, s = math.cos(yaw), math.sin(yaw)
-    rel = _outline(footprint) - np.array([x, y])
+    eye = np.array([x + c * cam.mount_xyz[0] - s * cam.mount_xyz[1], y + s * cam.mount_xyz[0] + c * cam.mount_xyz[1]])
+    rel = _outline(footprint, eye) - np.array([x, y])
     bx, by = c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]  # body frame
     in_grid = (bx <= cam.bev_forward) & (np.abs(by) <= cam.bev_half_width)
     cx, cy = bx - cam.mount_xyz[0], by - cam.mount_xyz[1]
@@ -124,6 +139,8 @@ class CollisionCase:
     phi_deg: list
     fallback: list
     follow_err_deg: list  # executed waypoint heading minus selected direction, degrees
+    flip_flop: bool = False
+    hidden_at_onset: bool = False
 
     def to_dict(self) -> dict:
         return dict(self.__dict__)
@@ -169,7 +186,10 @@ def classify(record: dict, window: int = 8, recent: int = 2, follow_tol_deg: flo
             cause = "controller_did_not_follow"
         else:
             cause = "deviation_too_small"
-        out.append(CollisionCase(name, e["body"], onset, cause, views, ph, fbs, [round(x, 1) for x in err]))
+        signs = [int(np.sign(p)) for p in ph if p]
+        flips = sum(a != b for a, b in zip(signs, signs[1:]))
+        out.append(CollisionCase(name, e["body"], onset, cause, views, ph, fbs, [round(x, 1) for x in err],
+                                 flip_flop=flips >= 2, hidden_at_onset=views[-1] != "in_view"))
     return out
 
 

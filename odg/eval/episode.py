@@ -251,6 +251,8 @@ def run_episode(
     tracker = ActiveWaypointTracker(scene.segmentation.points, scene.segmentation.breakpoints)
     gen = torch.Generator().manual_seed(int(seed))
     policy.reset()
+    if hasattr(selector, "reset"):  # a stateful selector starts each episode afresh
+        selector.reset()
     if memory is not None:
         memory.reset(odo.pose)
     replanner = NoReplanner() if replanner is None else replanner
