@@ -1,10 +1,12 @@
 """Latency of the geometric stages (median over repeats, ms) on synthetic analytic depth frames.
 
-    python benchmarks/bench_geometry.py [--repeats 100]
+    python benchmarks/bench_geometry.py [--repeats 100] [--json benchmarks/results/bench_geometry.json]
 
 Stages and targets: overhead mapping of a 640x480 frame (<= 10 ms), global planning on the
 9.2 x 5.2 m room grid at 0.05 m (<= 10 ms), RDP segmentation of the planned path (<= 1 ms),
-onboard BEV grid + direction selection of a 160x120 frame (<= 5 ms).
+onboard BEV grid + direction selection of a 160x120 frame (<= 5 ms). ``--repeats`` below 50 is
+raised to 50. The printed figures also go to ``--json`` (``benchmarks/_results.py``):
+``figures.stages.<stage>.median_ms`` with its ``target_ms``.
 """
 
 from __future__ import annotations
@@ -17,6 +19,8 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _results import add_json_argument, check_writable, write_results  # noqa: E402
 from helpers_depth import ROOM_BOXES, down_calibration, forward_calibration, render_depth, room_walls  # noqa: E402
 
 from odg.mapping.bev import traversability_bev  # noqa: E402
@@ -37,10 +41,14 @@ def median_ms(fn, repeats: int) -> float:
     return float(np.median(ts) * 1e3)
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    argv = sys.argv[1:] if argv is None else list(argv)
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=100)
-    n = max(50, ap.parse_args().repeats)
+    add_json_argument(ap, __file__)
+    a = ap.parse_args(argv)
+    check_writable(a.json)
+    n = max(50, a.repeats)
 
     over = PinholeIntrinsics.from_hfov(640, 480, 90)
     cal = down_calibration((4.6, 2.6, 6.0), tilt_x_deg=10.0)
@@ -59,16 +67,23 @@ def main() -> None:
     sel = TraversabilitySelector()
     d_hat = np.array([1.0, 0.0])
 
-    rows = [
-        ("overhead mapping 640x480", lambda: overhead_occupancy(depth, over, cal, bounds=room), 10.0),
-        (f"global planning {grid.shape[1]}x{grid.shape[0]} cells", plan, 10.0),
-        (f"RDP on {len(path.points)}-point path", lambda: rdp_indices(path.points, 0.15), 1.0),
-        ("BEV + selection 160x120", lambda: sel.select(traversability_bev(odepth, onboard, ocal), d_hat), 5.0),
+    rows = [  # (JSON key, printed name, callable, target ms, extra JSON fields)
+        ("overhead_mapping", "overhead mapping 640x480", lambda: overhead_occupancy(depth, over, cal, bounds=room),
+         10.0, {"frame_px": [640, 480]}),
+        ("global_planning", f"global planning {grid.shape[1]}x{grid.shape[0]} cells", plan, 10.0,
+         {"grid_cells": [int(grid.shape[1]), int(grid.shape[0])]}),
+        ("rdp", f"RDP on {len(path.points)}-point path", lambda: rdp_indices(path.points, 0.15), 1.0,
+         {"path_points": len(path.points)}),
+        ("bev_selection", "BEV + selection 160x120",
+         lambda: sel.select(traversability_bev(odepth, onboard, ocal), d_hat), 5.0, {"frame_px": [160, 120]}),
     ]
     print(f"median over {n} repeats")
-    for name, fn, target in rows:
+    stages = {}
+    for key, name, fn, target, extra in rows:
         ms = median_ms(fn, n)
+        stages[key] = {"label": name, "median_ms": ms, "target_ms": target, "within_target": ms <= target, **extra}
         print(f"  {name:<36s} {ms:7.2f} ms   (target <= {target:g} ms){'' if ms <= target else '  OVER'}")
+    write_results(a.json, __file__, {"repeats": n, "stages": stages}, args=a, argv=argv)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 """Control-cycle latency against a faithful replica of NoMaD's official exploration step.
 
     python benchmarks/bench_step.py [--repeats 30] [--threads 1] [--checkpoint PATH] [--profile]
+                                    [--json benchmarks/results/bench_step.json]
 
 The replica follows visualnav-transformer ``deployment/src/explore.py``: every cycle it
 re-encodes all 4 context frames and a (random) goal image through ``vision_encoder`` with the goal
@@ -16,7 +17,10 @@ official replica, whose own batched encoder differs from per-frame encoding at t
 simulator's own stages (onboard render, physics) are timed on the noobs office for completeness.
 
 Last line, for scripts: ``ratio cycle/official=<x> guidance_overhead=<y>`` (default engine,
-full-size model).
+full-size model). Every printed figure also goes to ``--json`` (``benchmarks/_results.py``):
+``figures.simulator`` (render, physics), ``figures.models.{full,sim}`` (official step, BEV +
+selection, PD, and per engine: encode, sampling, cycle, ratio, guidance overhead, max |diff|) and
+``figures.summary`` (the last two lines).
 """
 
 from __future__ import annotations
@@ -31,6 +35,9 @@ import torch
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from _results import add_json_argument, check_writable, write_results  # noqa: E402
 
 from odg.control.pd import pd_control  # noqa: E402
 from odg.guidance.base import GuidanceTarget  # noqa: E402
@@ -164,7 +171,7 @@ def bench(model, label, repeats, frames, scene, engines):
     fns["bev_select"] = lambda: scene.bev_select(target.direction)
     fns["pd"] = lambda: pd_control(np.array([0.5, 0.1]), dt=0.25, max_v=0.31, max_w=1.9)
     t = _interleaved(fns, repeats)
-    res = {"official_step": t["official_step"]}
+    res = {"official_step": t["official_step"], "bev_select": t["bev_select"], "pd": t["pd"]}
     print(f"\n[{label}]  official explore.py step (replica): {res['official_step']:.2f} ms; "
           f"BEV + selection {t['bev_select']:.2f} ms, PD {t['pd'] * 1e3:.1f} us")
     print(f"  {'engine':7s} {'encode':>8s} {'unguided':>9s} {'direction':>9s} {'goal':>8s} "
@@ -204,14 +211,42 @@ def _profile(model, frames):
     print(p.key_averages().table(sort_by="self_cpu_time_total", row_limit=12))
 
 
+def _model_figures(res, label, model, engines) -> dict:
+    """One model's printed figures (``bench``'s result), units in the key names."""
+    out = {
+        "label": label,
+        "params": int(sum(p.numel() for p in model.parameters())),
+        "official_step_ms": res["official_step"],
+        "bev_select_ms": res["bev_select"],
+        "pd_us": res["pd"] * 1e3,
+        "engines": {},
+    }
+    for name in engines:
+        r = res[name]
+        out["engines"][name] = {
+            "encode_ms": r["encode"],
+            "sample_unguided_ms": r["sample_unguided"],
+            "sample_direction_ms": r["sample_direction"],
+            "sample_goal_ms": r["sample_goal"],
+            "cycle_ms": r["cycle"],
+            "ratio_cycle_over_official": r["ratio"],
+            "guidance_overhead_fraction": r["guidance_overhead"],
+            "max_abs_diff_vs_official": r["max_diff"],
+        }
+    return out
+
+
 def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=30)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--checkpoint", default=str(ROOT / "odg/assets/nomad_sim.pth"))
     ap.add_argument("--engines", default=",".join(ENGINES), help="comma-separated subset of " + ",".join(ENGINES))
     ap.add_argument("--profile", action="store_true", help="also print a torch.profiler table")
+    add_json_argument(ap, __file__)
     a = ap.parse_args(argv)
+    check_writable(a.json)
     engines = [e for e in a.engines.split(",") if e]
     if DEFAULT_ENGINE not in engines:
         engines.append(DEFAULT_ENGINE)
@@ -226,8 +261,10 @@ def main(argv=None) -> int:
         print(f"simulator: onboard render {sim_stage['render']:.2f} ms, physics step (0.25 s) {sim_stage['physics']:.2f} ms")
         torch.manual_seed(0)  # the random weights of the full-size model
         full_model = build_nomad().eval()
-        full = bench(full_model, "full-size NoMaD (random weights)", a.repeats, frames, scene, engines)
-        sim = bench(load_nomad(a.checkpoint), "shipped sim checkpoint", a.repeats, frames, scene, engines)
+        labels = {"full": "full-size NoMaD (random weights)", "sim": "shipped sim checkpoint"}
+        full = bench(full_model, labels["full"], a.repeats, frames, scene, engines)
+        sim_model = load_nomad(a.checkpoint)
+        sim = bench(sim_model, labels["sim"], a.repeats, frames, scene, engines)
         if a.profile:
             _profile(full_model, frames)
     finally:
@@ -235,6 +272,22 @@ def main(argv=None) -> int:
     d = full[DEFAULT_ENGINE]
     print(f"\nsim checkpoint ({DEFAULT_ENGINE}): cycle/official = {sim[DEFAULT_ENGINE]['ratio']:.3f}")
     print(f"ratio cycle/official={d['ratio']:.3f} guidance_overhead={d['guidance_overhead']:.3f}")
+    write_results(a.json, __file__, {
+        "torch_version": torch.__version__,
+        "threads": torch.get_num_threads(),
+        "repeats": a.repeats,
+        "engines_run": engines,
+        "default_engine": DEFAULT_ENGINE,
+        "simulator": {"render_ms": sim_stage["render"], "physics_ms": sim_stage["physics"],
+                      "physics_simulated_s": 0.25},
+        "models": {"full": _model_figures(full, labels["full"], full_model, engines),
+                   "sim": _model_figures(sim, labels["sim"], sim_model, engines)},
+        "summary": {  # the last two printed lines
+            "ratio_cycle_over_official": d["ratio"],
+            "guidance_overhead_fraction": d["guidance_overhead"],
+            "sim_ratio_cycle_over_official": sim[DEFAULT_ENGINE]["ratio"],
+        },
+    }, args=a, argv=argv)
     return 0
 
 

@@ -2,6 +2,7 @@
 
     python benchmarks/soak.py [--episodes 200] [--every 20] [--env noobs] [--budget 1.0]
                               [--checkpoint PATH] [--out DIR] [--max-growth-mb MB]
+                              [--json benchmarks/results/soak.json]
 
 Each episode is ``run.run(cfg, out_dir)`` with ``cfg`` composed by Hydra's compose API (as the
 tests do), cycling methods, paths and seeds, each into its own run dir (records, map, PNG: the
@@ -11,7 +12,10 @@ matplotlib loaded) and every ``--every`` episodes. Last line, for scripts:
 
     soak episodes=200 rss_start_mb=.. rss_end_mb=.. growth_mb=..
 
-``--max-growth-mb`` makes the exit status 1 when ``growth_mb`` exceeds it.
+``--max-growth-mb`` makes the exit status 1 when ``growth_mb`` exceeds it. Every printed figure
+also goes to ``--json`` (``benchmarks/_results.py``), written at the end (also when the growth
+check fails): ``figures.rss_before_mb``, ``figures.checkpoints`` (episode, rss_mb, growth_mb,
+wall_s per printed line) and the last line's ``rss_start_mb`` / ``rss_end_mb`` / ``growth_mb``.
 """
 
 from __future__ import annotations
@@ -26,6 +30,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from _results import add_json_argument, check_writable, write_results  # noqa: E402
 
 METHODS = ("nomad", "navidiffusor", "odg_noca", "odg_full")
 
@@ -44,6 +51,7 @@ def rss_mb() -> float:
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--episodes", type=int, default=200)
     ap.add_argument("--every", type=int, default=20, help="print RSS every N episodes")
@@ -55,9 +63,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-plot", action="store_true", help="skip trajectory.png")
     ap.add_argument("--out", default=None, help="keep the run dirs here (default: a temp dir, removed)")
     ap.add_argument("--max-growth-mb", type=float, default=None)
+    add_json_argument(ap, __file__)
     args = ap.parse_args(argv)
     if args.episodes < 1 or args.every < 1:
         ap.error("--episodes and --every must be >= 1")
+    check_writable(args.json)
 
     import os
 
@@ -80,6 +90,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"[soak] before the first episode: rss_mb={rss0:.1f}", flush=True)
     t0 = time.perf_counter()
     start = end = rss0
+    checkpoints = []  # one per printed [soak] episode= line
     try:
         with user_errors(), initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
             n_paths = len(compose("config", overrides=base).env.paths)
@@ -92,17 +103,39 @@ def main(argv: list[str] | None = None) -> int:
                 if done == 1:
                     start = rss_mb()
                     print(f"[soak] episode=1 rss_mb={start:.1f} (baseline)", flush=True)
+                    checkpoints.append({"episode": 1, "rss_mb": start, "growth_mb": 0.0,
+                                        "wall_s": time.perf_counter() - t0, "baseline": True})
                 if done % args.every == 0 or done == args.episodes:
                     end = rss_mb()
+                    wall = time.perf_counter() - t0
                     print(f"[soak] episode={done} rss_mb={end:.1f} growth_mb={end - start:+.1f} "
-                          f"wall_s={time.perf_counter() - t0:.0f}", flush=True)
+                          f"wall_s={wall:.0f}", flush=True)
+                    checkpoints.append({"episode": done, "rss_mb": end, "growth_mb": end - start,
+                                        "wall_s": wall, "baseline": False})
     finally:
         if not args.out:
             shutil.rmtree(out, ignore_errors=True)
     growth = end - start
+    wall = time.perf_counter() - t0
     print(f"soak episodes={args.episodes} rss_start_mb={start:.1f} rss_end_mb={end:.1f} growth_mb={growth:.1f}",
           flush=True)
-    if args.max_growth_mb is not None and growth > args.max_growth_mb:
+    exceeded = args.max_growth_mb is not None and growth > args.max_growth_mb
+    write_results(args.json, __file__, {
+        "episodes": args.episodes,
+        "methods": methods,
+        "env": args.env,
+        "episode_budget_s": args.budget,
+        "rss_before_mb": rss0,
+        "checkpoints": checkpoints,
+        "rss_start_mb": start,
+        "rss_end_mb": end,
+        "growth_mb": growth,
+        "wall_s": wall,
+        "episodes_per_min": args.episodes / wall * 60 if wall > 0 else None,
+        "max_growth_mb": args.max_growth_mb,
+        "growth_exceeded": exceeded,
+    }, args=args, argv=argv)
+    if exceeded:
         print(f"error: resident memory grew by {growth:.1f} MB > --max-growth-mb {args.max_growth_mb}",
               file=sys.stderr)
         return 1

@@ -1,0 +1,168 @@
+"""Benchmark figures as JSON, so the README's numbers are copied from (and checked against) a file.
+
+Every script in ``benchmarks/`` takes ``--json PATH`` (default ``benchmarks/results/<script>.json``,
+see :func:`add_json_argument`) and, at the end of a run, calls :func:`write_results`, which writes
+
+    {"script": "bench_step.py", "date_utc": "2026-12-13T10:00:00+00:00", "git_commit": "27b7918",
+     "machine": {"processor": .., "cpu_model": .., "cpu_count": .., "cpus_usable": .., ...},
+     "argv": [...], "args": {...}, "figures": {...}}
+
+atomically (a temp file in the same folder, then ``os.replace``): a reader never sees half a file
+and an interrupted run leaves the previous file in place. The scripts write it after their last
+printed line (their stdout is unchanged; one ``[json] ...`` note goes to stderr) and call
+:func:`check_writable` first, so a bad ``--json`` fails at the start, not after the run.
+
+``figures`` holds every number the script prints, with its unit in the key name (``cycle_ms``,
+``wall_s``, ``rss_mb``; ratios and fractions are named as such). Non-finite floats (NaN, inf) are
+written as ``null``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import json
+import math
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+BENCH_DIR = Path(__file__).resolve().parent
+ROOT = BENCH_DIR.parent
+RESULTS_DIR = BENCH_DIR / "results"
+
+
+def default_path(script: str | Path) -> Path:
+    """``benchmarks/results/<script name without .py>.json``."""
+    return RESULTS_DIR / f"{Path(script).stem}.json"
+
+
+def add_json_argument(ap: argparse.ArgumentParser, script: str | Path) -> None:
+    """The ``--json PATH`` option shared by all benchmark scripts."""
+    default = default_path(script)
+    shown = default.relative_to(ROOT) if default.is_relative_to(ROOT) else default
+    ap.add_argument("--json", type=Path, default=default, metavar="PATH",
+                    help=f"write the figures printed by this run to PATH as JSON (default: {shown})")
+
+
+def check_writable(path: str | Path) -> None:
+    """Fail now, not after a long run, when ``path``'s folder cannot be created or written."""
+    path = Path(path)
+    if path.is_dir():
+        raise SystemExit(f"--json {path}: is a directory")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path.parent):
+            pass
+    except OSError as e:
+        raise SystemExit(f"--json {path}: cannot write there ({e})") from None
+
+
+def git_commit() -> str | None:
+    """``git rev-parse --short HEAD`` of the repository, or None (no git, not a checkout)."""
+    try:
+        proc = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
+                              text=True, timeout=10)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    if proc.returncode != 0:
+        return None
+    return proc.stdout.strip() or None
+
+
+def _cpu_model() -> str | None:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.lower().startswith("model name"):
+                return line.split(":", 1)[1].strip() or None
+    except OSError:
+        pass
+    return None
+
+
+def _version(dist: str) -> str | None:
+    try:
+        return metadata.version(dist)
+    except metadata.PackageNotFoundError:
+        return None
+
+
+def machine() -> dict[str, Any]:
+    """What ran the benchmark: CPU, core counts, OS, Python and the numeric libraries' versions."""
+    try:
+        usable = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        usable = None
+    return {
+        "processor": platform.processor() or None,
+        "cpu_model": _cpu_model(),
+        "cpu_count": os.cpu_count(),
+        "cpus_usable": usable,
+        "machine": platform.machine() or None,
+        "platform": platform.platform(),
+        "python": platform.python_version(),
+        "torch": _version("torch"),
+        "numpy": _version("numpy"),
+    }
+
+
+def _plain(x: Any) -> Any:
+    """JSON-ready copy: numpy scalars/arrays to Python numbers/lists, paths to str, NaN/inf to None."""
+    if isinstance(x, dict):
+        return {str(k): _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple, set)):
+        return [_plain(v) for v in x]
+    if isinstance(x, Path):
+        return str(x)
+    if isinstance(x, bool) or x is None or isinstance(x, str):
+        return x
+    if isinstance(x, int):
+        return int(x)
+    if isinstance(x, float):
+        return float(x) if math.isfinite(x) else None
+    if hasattr(x, "tolist"):  # numpy scalar or array (numpy is not imported here)
+        return _plain(x.tolist())
+    return str(x)
+
+
+def write_results(path: str | Path, script: str | Path, figures: dict[str, Any], *,
+                  args: argparse.Namespace | dict | None = None, argv: list[str] | None = None) -> Path:
+    """Write one run's figures with its provenance to ``path``, atomically; returns the path.
+
+    ``argv``: the command-line arguments as given (default ``sys.argv[1:]``); ``args``: the parsed
+    options (argparse namespace or dict), defaults included."""
+    path = Path(path)
+    if isinstance(args, argparse.Namespace):
+        args = vars(args)
+    doc = {
+        "script": Path(script).name,
+        "date_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "git_commit": git_commit(),
+        "machine": machine(),
+        "argv": list(sys.argv[1:] if argv is None else argv),
+        "args": args or {},
+        "figures": figures,
+    }
+    text = json.dumps(_plain(doc), indent=2, allow_nan=False) + "\n"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(tmp, 0o644)  # mkstemp makes it 0600
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+    print(f"[json] figures written to {path}", file=sys.stderr, flush=True)
+    return path
