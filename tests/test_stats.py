@@ -275,3 +275,18 @@ def test_pairs_hold_the_sweep_condition_equal():
     assert df["condition"].nunique() == 2
     c = S.paired_comparison(df, "nomad", "Clo.")
     assert c.n == 2 and c.diff.mean == pytest.approx(((0.2 - 4.0) + (0.5 - 4.0)) / 2)
+
+
+def test_methods_differing_in_every_method_group_still_pair():
+    """The condition of an episode leaves out every group a method sets (guidance, selector,
+    execution, memory, replanner): odg_plus and odg_noca on the same episode pair."""
+    from odg.analysis.results import condition_of
+
+    base = {"env": {"name": "randobs"}, "path": 1, "seed": 0, "episode": {"rate_hz": 4.0}}
+    a = dict(base, method={"name": "odg_noca"}, guidance={"w": 1}, selector={"t": "none"},
+             execution={"sample": "first"}, memory={}, replanner={"t": "none"})
+    b = dict(base, method={"name": "odg_plus"}, guidance={"w": 2}, selector={"t": "graded"},
+             execution={"sample": "aligned"}, memory={"memory_s": 10}, replanner={"t": "onboard"})
+    assert condition_of({"config": a}) == condition_of({"config": b})
+    c = dict(b, episode={"rate_hz": 2.0})  # a different episode rule is a different condition
+    assert condition_of({"config": c}) != condition_of({"config": a})
