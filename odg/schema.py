@@ -86,6 +86,7 @@ RULES: list[tuple[str, str, str]] = [
     ("selector.rail_offset", "float >= 0", "m"),
     ("selector.unknown_weight_deg", "float >= 0", "deg"),
     ("selector.shorter_ranges", "float[] > 0", "m"),  # graded: near ranges retried, each < near_range
+    ("selector.side_switch_deg", "float >= 0", "deg"),  # graded: hysteresis between the sides of d̂
     # ---------------------------------------------------------------- execution (conf/execution)
     ("execution.sample", "one of first, aligned", ""),
     ("execution.heading", "one of sample, selected", ""),
