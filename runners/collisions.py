@@ -31,9 +31,9 @@ def summary_markdown(records: list[dict]) -> str:
     for r in records:
         by_method[r["method"]].append(r)
     methods = ordered_methods(list(by_method))
-    head = ("| method | n | CR | post-map collisions | impacts / grazes | wall | furniture | contact time [s] "
-            "| min clearance [m] (median) | pushed [m] (mean) |")
-    lines = ["## Contacts", "", head, "|" + "---|" * 10]
+    head = ("| method | n | CR | SPL | SPL, no contact | post-map collisions | impacts / grazes | wall | furniture "
+            "| contact time [s] | min clearance [m] (median) | pushed [m] (mean) |")
+    lines = ["## Contacts", "", head, "|" + "---|" * 12]
     for m in methods:
         rs = by_method[m]
         kinds = defaultdict(int)
@@ -44,7 +44,9 @@ def summary_markdown(records: list[dict]) -> str:
         gr = sum(int(r.get("grazes", 0)) for r in rs)
         clear = [r["min_clearance_m"] for r in rs if r.get("min_clearance_m") is not None]
         lines.append(
-            f"| {m} | {len(rs)} | {np.mean([bool(r['collided']) for r in rs]):.2f} | {kinds['post_map_obstacle']} "
+            f"| {m} | {len(rs)} | {np.mean([bool(r['collided']) for r in rs]):.2f} "
+            f"| {np.mean([r['spl'] for r in rs]):.3f} | {np.mean([r.get('spl_collision_free', np.nan) for r in rs]):.3f} "
+            f"| {kinds['post_map_obstacle']} "
             f"| {imp} / {gr} | {kinds['wall']} | {kinds['furniture']} "
             f"| {np.mean([r.get('contact_time_s', 0.0) for r in rs]):.2f} "
             f"| {np.median(clear) if clear else float('nan'):.3f} "
@@ -58,7 +60,9 @@ def summary_markdown(records: list[dict]) -> str:
         cases_all += cases
         lines.append(f"| {m} | " + " | ".join(str(counts[c]) for c in CAUSES) + f" | {sum(counts.values())} "
                      f"| {sum(c.flip_flop for c in cases)} | {sum(c.hidden_at_onset for c in cases)} |")
-    lines += ["", "Contact counts are onsets per body (a continued contact is one); CR is the paper's (any "
+    lines += ["", "SPL, no contact = SPL x (the run touched nothing): SPL's shortest path treats the pushable "
+              "post-map obstacles as fixed, so a run that shoves one aside can score SPL = 1. "
+              "Contact counts are onsets per body (a continued contact is one); CR is the paper's (any "
               "contact). Impact: penetration >= 5 mm, normal force >= 20 N or the body pushed >= 2 cm "
               "(odg/eval/contacts.py); otherwise a graze. Causes and flags: odg/analysis/collision_causes.py "
               "(flip-flop: the selected side of d̂ changed >= 2 times in the 8 steps before contact; hidden at "

@@ -139,13 +139,40 @@ FIGURES = [
 ]
 
 
+def episode_contacts(episode_dir: Path, out_dir: Path) -> Path:
+    """One episode's trajectory on its map with every contact point (by body kind; impacts
+    filled, grazes hollow, labelled with the control step)."""
+    import json
+
+    from odg.analysis.figures_trajectories import save_episode_figure
+    from odg.errors import OdgError
+    from odg.mapping.grid import OccupancyGrid
+
+    rec_path = Path(episode_dir) / "episode.json"
+    try:
+        rec = json.loads(rec_path.read_text())
+    except (OSError, ValueError) as e:
+        raise OdgError(f"{rec_path}: cannot read the episode record ({type(e).__name__})") from None
+    grid_path = Path(episode_dir) / "map.npz"
+    grid = OccupancyGrid.load_npz(grid_path) if grid_path.is_file() else None
+    out_dir.mkdir(parents=True, exist_ok=True)
+    return save_episode_figure(rec, grid, out_dir / "episode_contacts.png")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("sweep_dir", type=Path, help="multirun sweep directory holding episode dirs")
     ap.add_argument("--out", type=Path, default=None, help="output dir (default: the sweep dir)")
+    ap.add_argument("--episode", type=Path, default=None,
+                    help="also draw this episode dir's trajectory with its contact points (episode_contacts.png)")
     args = ap.parse_args(argv)
     with user_errors():
         from odg.analysis.results import load_sweep_records
+
+        if args.episode is not None:
+            print(f"[figures] {episode_contacts(args.episode, args.out or args.episode)}")
+            if args.sweep_dir == args.episode:
+                return 0
 
         sweep = args.sweep_dir
         records = load_sweep_records(sweep)

@@ -228,9 +228,29 @@ def figure_for(env: str, path: int, records, grid) -> Figure:
     return fig
 
 
+CONTACT_STYLE = {"post_map_obstacle": ("X", "#d62728"), "furniture": ("s", "#8c564b"), "wall": ("^", "#7f7f7f")}
+
+
+def draw_contacts(ax, record) -> None:
+    """Each contact event of ``record`` as a marker at its first contact point, by body kind
+    (impacts filled, grazes hollow), labelled with its control step."""
+    seen = set()
+    for e in record.get("contacts") or []:
+        marker, color = CONTACT_STYLE.get(e.get("kind"), ("o", "k"))
+        x, y = e.get("point_xy", (None, None))
+        if x is None:
+            continue
+        key = (e.get("kind"), bool(e.get("impact")))
+        label = None if key in seen else f"{e.get('kind', '?').replace('_', ' ')} {'impact' if key[1] else 'graze'}"
+        seen.add(key)
+        ax.plot(x, y, marker, ms=9, mec=color, mfc=color if key[1] else "none", mew=1.6, zorder=6, label=label)
+        ax.annotate(str(e.get("step", "")), (x, y), xytext=(4, 4), textcoords="offset points", fontsize=6, color=color)
+
+
 def plot_episode(record, grid) -> Figure:
     """One episode (e.g. its ``trajectory.png``): grid, obstacles, planned path, breakpoints,
-    start, goal star, trajectory, termination cross; title with method/env/path/seed and metrics."""
+    start, goal star, trajectory, termination cross, contact points; title with
+    method/env/path/seed and metrics."""
     fig = _new_figure((6.0, 5.6))
     ax = fig.add_subplot(1, 1, 1)
     m = record.get("method", "?")
@@ -240,6 +260,7 @@ def plot_episode(record, grid) -> Figure:
     draw_plan(ax, record)
     draw_replans(ax, record)
     draw_run(ax, record, color, annotate=True)
+    draw_contacts(ax, record)
     _limits(ax, grid, [record])
     ax.set_title(
         f"{m} | {record.get('env', '?')} | path {record.get('path', '?')} | seed {record.get('seed', '?')}\n"

@@ -35,12 +35,15 @@ ENV_ORDER: tuple[str, ...] = ("noobs", "randobs")
 COLUMNS: tuple[str, ...] = (
     "method", "env", "path", "seed", "success", "closeness_m", "collided", "collisions", "spl",
     "path_length_m", "shortest_path_m", "steps", "sim_time_s", "wall_time_s", "replans",
+    "spl_collision_free", "impacts", "contact_time_s", "obstacle_displacement_m", "min_clearance_m",
 )
 _DTYPES = {
     "method": str, "env": str, "path": "Int64", "seed": "Int64", "success": bool,
     "closeness_m": float, "collided": bool, "collisions": "Int64", "spl": float,
     "path_length_m": float, "shortest_path_m": float, "steps": "Int64", "sim_time_s": float,
     "wall_time_s": float, "replans": "Int64",
+    "spl_collision_free": float, "impacts": "Int64", "contact_time_s": float, "obstacle_displacement_m": float,
+    "min_clearance_m": float,
 }
 
 
