@@ -18,17 +18,21 @@ import pandas as pd
 from odg.analysis.archive import collect_records  # lives there; also importable from here
 
 #: Method keys in the paper's row order (Tables 1 and 2).
-METHOD_ORDER: tuple[str, ...] = ("nomad", "navidiffusor", "odg_noca", "odg_full", "odg_replan")
+METHOD_ORDER: tuple[str, ...] = ("nomad", "navidiffusor", "odg_noca", "odg_full", "odg_full_guidance_only",
+                                 "odg_replan", "odg_plus")
 #: Paper row names (LaTeX) of the known methods.
 METHOD_LATEX: dict[str, str] = {
     "nomad": "NoMaD (exploration)",
     "navidiffusor": "NaviDiffusor (goal guid.)",
     "odg_noca": r"ODG-NoMaD w/o coll.\ avoid.",
     "odg_full": "ODG-NoMaD (full)",
+    "odg_full_guidance_only": r"ODG-NoMaD (full), $\hat{d}_{trav}$ to guidance only",
     "odg_replan": "ODG-NoMaD + replanning",
+    "odg_plus": "ODG-NoMaD plus (memory, graded rule, replanning)",
 }
 #: Plain-text row names (Markdown, plots).
-METHOD_TEXT: dict[str, str] = {k: v.replace(r"\ ", " ") for k, v in METHOD_LATEX.items()}
+METHOD_TEXT: dict[str, str] = {k: v.replace(r"\ ", " ").replace(r"$\hat{d}_{trav}$", "d̂_trav")
+                               for k, v in METHOD_LATEX.items()}
 #: Env keys in paper order (Table 1, Table 2).
 ENV_ORDER: tuple[str, ...] = ("noobs", "randobs")
 
