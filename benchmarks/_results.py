@@ -32,6 +32,8 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+from odg.eval.records import write_json_atomic
+
 BENCH_DIR = Path(__file__).resolve().parent
 ROOT = BENCH_DIR.parent
 RESULTS_DIR = BENCH_DIR / "results"
@@ -148,21 +150,7 @@ def write_results(path: str | Path, script: str | Path, figures: dict[str, Any],
         "args": args or {},
         "figures": figures,
     }
-    text = json.dumps(_plain(doc), indent=2, allow_nan=False) + "\n"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)  # mkstemp makes it 0600
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+    json.dumps(_plain(doc), allow_nan=False)  # refuse NaN/inf before anything is written
+    write_json_atomic(path, _plain(doc))  # the records' writer: temp file, fsync, rename
     print(f"[json] figures written to {path}", file=sys.stderr, flush=True)
     return path

@@ -238,15 +238,9 @@ def check_override_keys(argv: list[str], conf_dir: Path) -> list[str]:
 
 
 def _key_exists(tree, key: str) -> bool:
-    node = tree
-    for part in key.split("."):
-        if isinstance(node, dict) and part in node:
-            node = node[part]
-        elif isinstance(node, list) and part.isdigit() and int(part) < len(node):
-            node = node[int(part)]
-        else:
-            return False
-    return True
+    from odg.schema import select_key
+
+    return select_key(tree, key)[0]
 
 
 def _options_with_key(key: str, roots: list[Path]) -> list[str]:

@@ -447,7 +447,8 @@ def _containers(cfg: Any) -> tuple[dict, dict]:
     return raw, val
 
 
-def _select(tree: Any, key: str) -> tuple[bool, Any]:
+def select_key(tree: Any, key: str) -> tuple[bool, Any]:
+    """(found, value) of dotted ``key`` in a nested dict/list ``tree``."""
     node = tree
     for part in key.split("."):
         if isinstance(node, dict) and part in node:
@@ -481,8 +482,8 @@ def check_config(cfg: Any) -> list[Problem]:
             p = problems[key]
             problems[key] = Problem(key, p.value, f"{p.reason} (from ${{{target}}})")
     for a, op, b in RELATIONS:
-        ha, va = _select(val, a)
-        hb, vb = _select(val, b)
+        ha, va = select_key(val, a)
+        hb, vb = select_key(val, b)
         if not (ha and hb) or a in problems or b in problems or not (_is_number(va) and _is_number(vb)):
             continue
         if not _OPS[op](va, vb):
