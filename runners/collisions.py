@@ -21,7 +21,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from odg.cli import user_errors  # noqa: E402
 
 
-def summary_markdown(records: list[dict]) -> str:
+def summary_markdown(records: list[dict]) -> tuple[str, list]:
+    """``collisions.md`` text and the classified post-map collision cases of ``records``."""
     import numpy as np
 
     from odg.analysis.collision_causes import CAUSES, breakdown

@@ -40,6 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from odg.mapping.backproject import D_MIN
+from odg.mapping.camera import PinholeIntrinsics
 
 CAUSES = ("never_seen", "lost_to_side", "lost_in_gate", "no_admissible_heading", "selector_kept_heading",
           "controller_did_not_follow", "deviation_too_small")
@@ -59,7 +60,7 @@ class Camera:
 
     @property
     def vfov_deg(self) -> float:
-        return math.degrees(2 * math.atan(math.tan(math.radians(self.hfov_deg) / 2) * self.height / self.width))
+        return PinholeIntrinsics.from_hfov(self.width, self.height, self.hfov_deg).vfov_deg
 
     @classmethod
     def from_config(cls, cfg: dict) -> "Camera":

@@ -42,8 +42,13 @@ class Execution:
             raise OdgError(f"execution.heading must be one of {', '.join(HEADING_RULES)}, got {self.heading!r}")
 
     def choose(self, positions_m: np.ndarray, direction: np.ndarray, waypoint_index: int) -> int:
-        """Index of the executed sample."""
-        return choose_sample(positions_m, direction, self.sample, waypoint_index)
+        """Index of the executed sample: 0 as NoMaD's explore, or the one whose chosen waypoint is
+        best aligned (cosine) with ``direction``."""
+        if self.sample == "first":
+            return 0
+        wp = positions_m[:, waypoint_index]
+        cos = wp @ direction / (np.linalg.norm(wp, axis=1) + 1e-9)
+        return int(np.argmax(cos))
 
     def waypoint(self, positions_m: np.ndarray, direction: np.ndarray, deviated: bool,
                  waypoint_index: int) -> tuple[int, np.ndarray, bool]:
@@ -57,12 +62,3 @@ class Execution:
                 and abs(math.degrees(math.atan2(wp[1], wp[0]))) > self.turn_in_place_deg)
         return k, wp, bool(turn)
 
-
-def choose_sample(positions_m: np.ndarray, direction: np.ndarray, rule: str, waypoint_index: int) -> int:
-    """Index of the executed sample: 0 as NoMaD's explore, or the one whose chosen waypoint is
-    best aligned (cosine) with the desired direction."""
-    if rule == "first":
-        return 0
-    wp = positions_m[:, waypoint_index]
-    cos = wp @ direction / (np.linalg.norm(wp, axis=1) + 1e-9)
-    return int(np.argmax(cos))

@@ -10,7 +10,7 @@ floor counts as a collision.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -156,7 +156,6 @@ class World:
         self.post_map_groups: list[list[int]] = []  # body ids of each post-map obstacle, in order
         self.bodies: dict[int, BodyInfo] = {}  # every body the robot can touch: name and kind
         self.robot_id: int | None = None
-        self.track_clearance = True  # closest approach to post-map obstacles at every sub-step
         self._build_walls()
         for i, f in enumerate(layout.furniture):
             ids = self._add_obstacle(f, mass=0.0)
@@ -319,7 +318,6 @@ class World:
         step and the obstacle bodies touched.
         """
         n = max(1, int(round(duration / self.physics_dt)))
-        touched: set[int] = set()
         contacts: dict[int, ContactSample] = {}
         contact_substeps = 0
         clearance = np.full(len(self.post_map_groups), np.inf)
@@ -335,29 +333,26 @@ class World:
             if abs(roll) > 1e-3 or abs(pitch) > 1e-3 or abs(pos[2] - h) > 1e-3:
                 self.bc.resetBasePositionAndOrientation(
                     self.robot_id, [pos[0], pos[1], h], self.bc.getQuaternionFromEuler([0, 0, yaw_new]))
-            any_contact = False
+            here: dict[int, tuple[float, float, tuple[float, float]]] = {}  # body -> this sub-step's maxima
             for c in self.bc.getContactPoints(bodyA=self.robot_id):
                 if c[2] != self.floor:
-                    b = int(c[2])
-                    touched.add(b)
-                    any_contact = True
-                    prev_c = contacts.get(b)
-                    pen, force = max(0.0, -float(c[8])), float(c[9])
-                    if prev_c is None:
-                        contacts[b] = ContactSample(k, 1, pen, force, tuple(float(v) for v in c[5][:2]))
-                    else:
-                        contacts[b] = ContactSample(prev_c.first_substep, prev_c.substeps + (prev_c.last != k),
-                                                    max(prev_c.max_penetration_m, pen),
-                                                    max(prev_c.max_normal_force_n, force), prev_c.point_xy, k)
-            contact_substeps += int(any_contact)
-            if self.post_map_groups and self.track_clearance:
+                    b, pen, force = int(c[2]), max(0.0, -float(c[8])), float(c[9])
+                    p0, f0, pt = here.get(b, (0.0, 0.0, (float(c[5][0]), float(c[5][1]))))
+                    here[b] = (max(p0, pen), max(f0, force), pt)
+            for b, (pen, force, pt) in here.items():
+                prev_c = contacts.get(b)
+                contacts[b] = ContactSample(k, 1, pen, force, pt) if prev_c is None else replace(
+                    prev_c, substeps=prev_c.substeps + 1, max_penetration_m=max(prev_c.max_penetration_m, pen),
+                    max_normal_force_n=max(prev_c.max_normal_force_n, force))
+            contact_substeps += int(bool(here))
+            if self.post_map_groups:
                 clearance = np.minimum(clearance, self.post_map_clearance())
             cur = np.array([pos[0], pos[1], yaw_new])
             d = cur[:2] - prev[:2]
             c_, s_ = math.cos(prev[2]), math.sin(prev[2])
             increments[k] = (c_ * d[0] + s_ * d[1], -s_ * d[0] + c_ * d[1], _wrap(cur[2] - prev[2]))
             prev = cur
-        return StepResult(increments=increments, touched=frozenset(touched), contacts=contacts,
+        return StepResult(increments=increments, contacts=contacts,
                           contact_time_s=contact_substeps * self.physics_dt, post_map_clearance_m=clearance)
 
     def close(self) -> None:
@@ -383,20 +378,19 @@ class ContactSample:
     max_penetration_m: float
     max_normal_force_n: float
     point_xy: tuple[float, float]
-    last: int = -1  # last sub-step counted (internal)
-
-    def __post_init__(self):
-        if self.last < 0:
-            object.__setattr__(self, "last", self.first_substep)
 
 
 @dataclass(frozen=True)
 class StepResult:
     increments: np.ndarray  # (n, 3) body-frame (dx, dy, dyaw) per physics step
-    touched: frozenset = field(default_factory=frozenset)
     contacts: dict = field(default_factory=dict)  # body id -> ContactSample
     contact_time_s: float = 0.0  # time in contact with anything but the floor
     post_map_clearance_m: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (K,) min over the step
+
+    @property
+    def touched(self) -> frozenset:
+        """Bodies (other than the floor) the robot touched during the step."""
+        return frozenset(self.contacts)
 
 
 def _wrap(a: float) -> float:
