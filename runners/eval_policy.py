@@ -5,15 +5,19 @@
 On ``--rooms`` procedurally generated offices of the ``val`` split (never seen in training), from
 a random free start, for ``--seconds`` of simulated time each:
 
-* NoMaD exploration (goal masked, sample 0 executed, NoMaD's PD law) against a random-waypoint
-  baseline driven by the same controller (a new random heading in ±90° every 2 s): collisions
-  per minute (must be clearly lower), distance travelled per minute (must not stand still);
+* NoMaD exploration (goal masked, sample 0 executed, NoMaD's PD law) against two references
+  from the same start: a random-waypoint baseline driven by the same controller (a new random
+  heading in ±90° every 2 s; the lower reference) and the scripted expert that drives the
+  training data (:func:`odg.policy.expert_data.expert_command` on planned paths between random
+  goals, from the true scene; the upper reference). Collisions per minute counted as contact
+  onsets and as time in contact (the contact-time fraction), distance travelled per minute;
 * multimodality: mean pairwise distance between the 8 sampled endpoints (m), per cycle;
 * goal-conditioned mode: a goal image taken 2-3 m ahead along a planned path in sparse rooms;
   success when the robot ends within 0.5 m of the goal's position (it stops at 0.3 m), and
   "reached" when it passed within 0.5 m at any time.
 
-Prints a table and writes ``policy_eval.json`` and ``policy_eval.png`` to ``--out``.
+Prints a table and writes ``policy_eval.json`` (with the quality gates of :data:`GATES` and
+whether each holds) and ``policy_eval.png`` to ``--out``.
 """
 
 from __future__ import annotations
@@ -35,6 +39,7 @@ from odg.cli import user_errors  # noqa: E402
 from odg.control.pd import pd_control  # noqa: E402
 from odg.planning.global_planner import inflated_costmap, plan_path  # noqa: E402
 from odg.policy.checkpoint import load_nomad  # noqa: E402
+from odg.policy.expert_data import expert_command  # noqa: E402
 from odg.policy.preprocess import transform_frames  # noqa: E402
 from odg.policy.runtime import PolicyRunner  # noqa: E402
 from odg.policy.sampler import encode  # noqa: E402
@@ -44,6 +49,25 @@ from odg.sim.world import RobotSpec, World  # noqa: E402
 
 RATE = 4.0
 DT = 1.0 / RATE
+
+# Quality gates (issue 14): summary key, comparison, threshold. A checkpoint replaces the
+# shipped one only if it holds every gate and beats the old checkpoint on each.
+GATES = (
+    ("nomad_contact_fraction", "<=", 0.15),
+    ("nomad_endpoint_spread_m", ">=", 0.30),
+    ("goal_reached_count", ">=", 7),
+    ("nomad_distance_per_min_m", ">=", 10.0),
+)
+
+
+def check_gates(summary: dict) -> dict:
+    """``{key: {"value", "op", "threshold", "holds"}}`` for every gate."""
+    out = {}
+    for key, op, thr in GATES:
+        v = summary.get(key, float("nan"))
+        holds = bool(v <= thr) if op == "<=" else bool(v >= thr)
+        out[key] = {"value": v, "op": op, "threshold": thr, "holds": holds}
+    return out
 
 
 def _free_start(layout, rng, min_clear=0.45):
@@ -55,17 +79,30 @@ def _free_start(layout, rng, min_clear=0.45):
                      rng.uniform(-math.pi, math.pi)]), g, clear
 
 
+def _new_state() -> dict:
+    return {"collisions": 0, "contact": False, "contact_steps": 0, "contact_time_s": 0.0}
+
+
 def _drive(world: World, v: float, w: float, state: dict) -> None:
     res = world.step(v, w, DT)
     touching = bool(res.touched)
-    state["collisions"] += int(touching and not state["contact"])
+    state["collisions"] += int(touching and not state["contact"])  # contact onsets
     state["contact"] = touching
     state["contact_steps"] += int(touching)
+    state["contact_time_s"] += float(res.contact_time_s)  # time in contact (physics sub-steps)
+
+
+def _summary(st: dict, traj: list) -> dict:
+    traj = np.asarray(traj)
+    return {"collisions": st["collisions"], "contact_steps": st["contact_steps"],
+            "contact_time_s": st["contact_time_s"],
+            "distance_m": float(np.linalg.norm(np.diff(traj[:, :2], axis=0), axis=1).sum()),
+            "trajectory": traj[:, :2].tolist()}
 
 
 def explore(runner: PolicyRunner, layout, start, steps: int, seed: int, robot: RobotSpec) -> dict:
     gen = torch.Generator().manual_seed(seed)
-    st = {"collisions": 0, "contact": False, "contact_steps": 0}
+    st = _new_state()
     spreads = []
     with World(layout) as world:
         world.spawn_robot(*start)
@@ -80,15 +117,42 @@ def explore(runner: PolicyRunner, layout, start, steps: int, seed: int, robot: R
             v, w = pd_control(out.positions_m[0, 2], dt=DT, max_v=robot.max_v, max_w=robot.max_w)
             _drive(world, v, w, st)
             traj.append(world.true_pose())
-    traj = np.asarray(traj)
-    return {"collisions": st["collisions"], "contact_steps": st["contact_steps"],
-            "distance_m": float(np.linalg.norm(np.diff(traj[:, :2], axis=0), axis=1).sum()),
-            "spread_m": float(np.mean(spreads)), "trajectory": traj[:, :2].tolist()}
+    return {**_summary(st, traj), "spread_m": float(np.mean(spreads))}
+
+
+def expert(layout, start, steps: int, seed: int, robot: RobotSpec) -> dict:
+    """The data driver from ``start``: planned paths between random free goals, chained."""
+    rng = np.random.default_rng(seed)
+    _, grid, clear = _free_start(layout, np.random.default_rng(seed))
+    rows, cols = np.nonzero(clear >= 0.3)
+    st = _new_state()
+    with World(layout) as world:
+        world.spawn_robot(*start)
+        traj = [world.true_pose()]
+        path = None
+        for _ in range(steps):
+            pose = world.true_pose()
+            if path is None or np.linalg.norm(path[-1] - pose[:2]) < 0.2:
+                path = None
+                for _try in range(30):
+                    i = int(rng.integers(len(rows)))
+                    goal = grid.origin_xy + (np.array([cols[i], rows[i]]) + 0.5) * grid.resolution
+                    if np.linalg.norm(goal - pose[:2]) < 1.5:
+                        continue
+                    try:
+                        path = plan_path(grid, pose[:2], goal, robot_radius=0.17).points
+                        break
+                    except Exception:  # unreachable goal (or a start pushed into a lethal cell)
+                        continue
+            v, w = (0.0, robot.max_w) if path is None else expert_command(pose, path, 0.4, robot.max_v, robot, DT)
+            _drive(world, v, w, st)
+            traj.append(world.true_pose())
+    return _summary(st, traj)
 
 
 def random_waypoints(layout, start, steps: int, seed: int, robot: RobotSpec, hold: int = 8) -> dict:
     rng = np.random.default_rng(seed)
-    st = {"collisions": 0, "contact": False, "contact_steps": 0}
+    st = _new_state()
     with World(layout) as world:
         world.spawn_robot(*start)
         traj = [world.true_pose()]
@@ -100,10 +164,7 @@ def random_waypoints(layout, start, steps: int, seed: int, robot: RobotSpec, hol
             _drive(world, v, w, st)
             phi -= w * DT  # the heading to the waypoint turns as the robot turns
             traj.append(world.true_pose())
-    traj = np.asarray(traj)
-    return {"collisions": st["collisions"], "contact_steps": st["contact_steps"],
-            "distance_m": float(np.linalg.norm(np.diff(traj[:, :2], axis=0), axis=1).sum()),
-            "trajectory": traj[:, :2].tolist()}
+    return _summary(st, traj)
 
 
 def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec) -> dict | None:
@@ -174,10 +235,13 @@ def main(argv=None) -> int:
             start, _, _ = _free_start(layout, np.random.default_rng(seed))
             e = explore(runner, layout, start, steps, seed, robot)
             b = random_waypoints(layout, start, steps, seed, robot)
-            rows.append({"room": seed, "nomad": e, "random": b})
-            print(f"[eval_policy] room {r + 1}/{a.rooms}: nomad {e['collisions']} coll, {e['distance_m']:.1f} m, "
-                  f"spread {e['spread_m']:.2f} m | random {b['collisions']} coll, {b['distance_m']:.1f} m "
-                  f"({time.time() - t0:.0f}s)", flush=True)
+            x = expert(layout, start, steps, seed, robot)
+            rows.append({"room": seed, "nomad": e, "random": b, "expert": x})
+            print(f"[eval_policy] room {r + 1}/{a.rooms}: nomad {e['collisions']} coll, "
+                  f"{e['contact_time_s']:.1f} s in contact, {e['distance_m']:.1f} m, spread {e['spread_m']:.2f} m"
+                  f" | random {b['collisions']} coll, {b['contact_time_s']:.1f} s, {b['distance_m']:.1f} m"
+                  f" | expert {x['collisions']} coll, {x['contact_time_s']:.1f} s, {x['distance_m']:.1f} m"
+                  f" ({time.time() - t0:.0f}s)", flush=True)
         goals = []
         for g in range(a.goal_trials):
             res = goal_reach(runner, 500 + a.seed + g, int(a.goal_seconds * RATE), robot)
@@ -186,28 +250,33 @@ def main(argv=None) -> int:
                 print(f"[eval_policy] goal trial {g + 1}/{a.goal_trials}: {res['start_dist_m']:.2f} m -> "
                       f"{res['final_dist_m']:.2f} m (best {res['best_dist_m']:.2f}) success={res['success']}", flush=True)
         minutes = a.seconds / 60.0
-        summ = {
-            "rooms": a.rooms, "seconds": a.seconds, "checkpoint": a.checkpoint,
-            "nomad_collisions_per_min": float(np.mean([r["nomad"]["collisions"] for r in rows]) / minutes),
-            "random_collisions_per_min": float(np.mean([r["random"]["collisions"] for r in rows]) / minutes),
-            "nomad_contact_fraction": float(np.mean([r["nomad"]["contact_steps"] for r in rows]) / steps),
-            "random_contact_fraction": float(np.mean([r["random"]["contact_steps"] for r in rows]) / steps),
-            "nomad_distance_per_min_m": float(np.mean([r["nomad"]["distance_m"] for r in rows]) / minutes),
-            "random_distance_per_min_m": float(np.mean([r["random"]["distance_m"] for r in rows]) / minutes),
+        summ = {"rooms": a.rooms, "seconds": a.seconds, "checkpoint": a.checkpoint}
+        for who in ("nomad", "random", "expert"):
+            summ[f"{who}_collisions_per_min"] = float(np.mean([r[who]["collisions"] for r in rows]) / minutes)
+            # share of control steps with any contact (the v1 README's figure, 0.42; the gate) and
+            # the time in contact per time driven (physics sub-steps; never larger)
+            summ[f"{who}_contact_fraction"] = float(np.mean([r[who]["contact_steps"] for r in rows]) / steps)
+            summ[f"{who}_contact_time_fraction"] = float(np.mean([r[who]["contact_time_s"] for r in rows]) / a.seconds)
+            summ[f"{who}_distance_per_min_m"] = float(np.mean([r[who]["distance_m"] for r in rows]) / minutes)
+        summ.update({
             "nomad_endpoint_spread_m": float(np.mean([r["nomad"]["spread_m"] for r in rows])),
             "goal_success_rate": float(np.mean([g["success"] for g in goals])) if goals else float("nan"),
             # NoMaD stops at a goal by its topological graph, which a single goal image lacks: also
             # report how often the robot passed within the success radius of the goal
             "goal_reached_rate": float(np.mean([g["best_dist_m"] <= 0.5 for g in goals])) if goals else float("nan"),
+            "goal_reached_count": int(sum(g["best_dist_m"] <= 0.5 for g in goals)),
             "goal_trials": len(goals),
             "goal_mean_final_dist_m": float(np.mean([g["final_dist_m"] for g in goals])) if goals else float("nan"),
             "goal_mean_start_dist_m": float(np.mean([g["start_dist_m"] for g in goals])) if goals else float("nan"),
-        }
+        })
+        gates = check_gates(summ)
         out = Path(a.out)
         out.mkdir(parents=True, exist_ok=True)
-        (out / "policy_eval.json").write_text(json.dumps({"summary": summ, "rooms": rows, "goals": goals}, indent=1))
+        (out / "policy_eval.json").write_text(json.dumps({"summary": summ, "gates": gates, "rooms": rows, "goals": goals}, indent=1))
         _plot(rows, out / "policy_eval.png")
         print("\n".join(f"{k:28s} {v:.3f}" if isinstance(v, float) else f"{k:28s} {v}" for k, v in summ.items()))
+        for k, g in gates.items():
+            print(f"gate {k} {g['op']} {g['threshold']}: {g['value']:.3f} {'holds' if g['holds'] else 'FAILS'}")
     return 0
 
 
@@ -224,7 +293,9 @@ def _plot(rows, path: Path, n: int = 6) -> None:
         ax = fig.add_subplot(1, n, i + 1)
         g = scene_grid(generate_office(r["room"], split="val"))
         ax.imshow(g.grid == OCCUPIED, origin="lower", extent=g.extent, cmap="Greys")
-        for key, c in (("random", "tab:blue"), ("nomad", "tab:red")):
+        for key, c in (("random", "tab:blue"), ("expert", "tab:green"), ("nomad", "tab:red")):
+            if key not in r:
+                continue
             t = np.asarray(r[key]["trajectory"])
             ax.plot(t[:, 0], t[:, 1], color=c, lw=1, label=f"{key} ({r[key]['collisions']} coll.)")
         ax.plot(*np.asarray(r["nomad"]["trajectory"])[0], "ko", ms=4)

@@ -1,10 +1,14 @@
 """Render the policy's training data in procedurally generated offices.
 
-    python runners/make_dataset.py --rooms 64 --out data/sim_dataset.npz --workers 2
+    python runners/make_dataset.py --recipe expert --rooms 128 --out data/sim_dataset_v2.npz --workers 2
+    python runners/make_dataset.py --recipe v1 --rooms 64 --out data/sim_dataset.npz   # the v1 data
 
-Rooms come from :func:`odg.sim.procgen.generate_office` with the ``train`` seed range (never an
+``--recipe expert`` (default): DART expert demonstrations with clutter, near-obstacle starts and
+several goals per start (:mod:`odg.policy.expert_data`); ``v1``: the pure-pursuit trajectories
+the ``nomad_sim_v1`` checkpoint was trained on (:mod:`odg.policy.datagen`). Rooms come from :func:`odg.sim.procgen.generate_office` with the ``train`` seed range (never an
 evaluation layout). Output: one ``.npz`` with ``frames`` (N, 96, 96, 3) uint8, ``poses`` (N, 3)
-and ``traj_ids`` (N,), plus the generator settings. Deterministic for a given ``--seed``.
+and ``traj_ids`` (N,) (and, for ``expert``, the label positions ``labels`` (N, 8, 2)), plus the
+generator settings. Deterministic for a given ``--seed``.
 """
 
 from __future__ import annotations
@@ -21,6 +25,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from odg.policy.datagen import DataGenConfig, record_room  # noqa: E402
+from odg.policy.expert_data import ExpertDataConfig, record_room_expert  # noqa: E402
 
 
 def _one(args):
@@ -28,19 +33,24 @@ def _one(args):
     import torch
 
     torch.set_num_threads(1)
-    return seed, record_room(seed, cfg)
+    return seed, (record_room_expert(seed, cfg) if isinstance(cfg, ExpertDataConfig) else record_room(seed, cfg))
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--rooms", type=int, default=64)
+    ap.add_argument("--recipe", choices=["expert", "v1"], default="expert")
+    ap.add_argument("--rooms", type=int, default=128)
     ap.add_argument("--seed", type=int, default=0, help="first room seed (train split)")
-    ap.add_argument("--trajs-per-room", type=int, default=DataGenConfig.trajs_per_room)
-    ap.add_argument("--steps", type=int, default=DataGenConfig.max_steps_per_traj)
+    ap.add_argument("--trajs-per-room", type=int, default=None, help="v1 only (default 2)")
+    ap.add_argument("--steps", type=int, default=None, help="max steps per trajectory (v1 240, expert 100)")
     ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--out", default="data/sim_dataset.npz")
+    ap.add_argument("--out", default="data/sim_dataset_v2.npz")
     a = ap.parse_args(argv)
-    cfg = DataGenConfig(trajs_per_room=a.trajs_per_room, max_steps_per_traj=a.steps)
+    if a.recipe == "v1":
+        cfg = DataGenConfig(trajs_per_room=a.trajs_per_room or DataGenConfig.trajs_per_room,
+                            max_steps_per_traj=a.steps or DataGenConfig.max_steps_per_traj)
+    else:
+        cfg = ExpertDataConfig(max_steps_per_traj=a.steps or ExpertDataConfig.max_steps_per_traj)
     seeds = list(range(a.seed, a.seed + a.rooms))
     parts: dict[int, dict] = {}
     t0 = time.time()
@@ -52,9 +62,10 @@ def main(argv=None) -> int:
                   f"elapsed={time.time() - t0:.0f}s", flush=True)
     out = Path(a.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    cat = {key: np.concatenate([parts[s][key] for s in seeds]) for key in ("frames", "poses", "traj_ids")}
+    keys = ("frames", "poses", "traj_ids") + (("labels",) if a.recipe == "expert" else ())
+    cat = {key: np.concatenate([parts[s][key] for s in seeds]) for key in keys}
     tmp = out.with_suffix(".tmp.npz")
-    np.savez(tmp, **cat, rate_hz=cfg.rate_hz, room_seeds=np.array(seeds), config=str(asdict(cfg)))
+    np.savez(tmp, **cat, rate_hz=cfg.rate_hz, room_seeds=np.array(seeds), config=str(asdict(cfg)), recipe=a.recipe)
     tmp.replace(out)
     print(f"[make_dataset] wrote {out}: {len(cat['frames'])} frames from {len(seeds)} rooms in {time.time() - t0:.0f}s")
     return 0

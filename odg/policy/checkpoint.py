@@ -50,7 +50,7 @@ def save_nomad(
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    sd = {k: v.detach().cpu() for k, v in model.state_dict().items()}
+    sd = {k: v.detach().cpu().contiguous() for k, v in model.state_dict().items()}  # plain NCHW, whatever the training layout
     if half:
         sd = {k: (v.half() if v.is_floating_point() else v) for k, v in sd.items()}
     tmp = path.with_name(path.name + ".tmp")

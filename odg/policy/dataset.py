@@ -5,6 +5,10 @@ positions in the robot frame at t (in NoMaD units of ``max_v / rate`` metres, tu
 normalised per-step deltas as NoMaD's data config), a goal frame 0..``max_dist`` steps ahead with
 that distance as the label, and with probability ``negative_prob`` a negative: a goal frame from
 another trajectory whose action loss is masked out (distance label = ``max_dist``).
+
+With ``labels`` (expert data, :mod:`odg.policy.expert_data`) the T positions are the stored
+expert rollout of each step (metres, robot frame: DART's label) instead of the positions the
+recorded, possibly perturbed, robot went on to reach.
 """
 
 from __future__ import annotations
@@ -31,8 +35,11 @@ class TrajectoryDataset:
     """Index of valid steps over arrays ``frames`` (N,96,96,3) uint8, ``poses`` (N,3), ``traj_ids``."""
 
     def __init__(self, frames: np.ndarray, poses: np.ndarray, traj_ids: np.ndarray, spec: SampleSpec = SampleSpec(),
-                 trajectories: np.ndarray | None = None):
+                 trajectories: np.ndarray | None = None, labels: np.ndarray | None = None):
         self.frames, self.poses, self.traj_ids, self.spec = frames, poses.astype(np.float64), traj_ids, spec
+        if labels is not None and labels.shape[1] < spec.horizon:
+            raise ValueError(f"labels hold {labels.shape[1]} positions per step, the horizon is {spec.horizon}")
+        self.labels = labels
         change = np.flatnonzero(np.diff(traj_ids)) + 1
         starts = np.concatenate([[0], change])
         ends = np.concatenate([change, [len(traj_ids)]])
@@ -52,6 +59,8 @@ class TrajectoryDataset:
     def actions(self, t: np.ndarray) -> np.ndarray:
         """Normalised deltas (B, T, 2) of the next T positions in the robot frame at t."""
         T, mpu = self.spec.horizon, self.spec.metres_per_unit
+        if self.labels is not None:
+            return normalize_deltas(get_delta(self.labels[t, :T].astype(np.float64) / mpu)).astype(np.float32)
         fut = self.poses[t[:, None] + np.arange(1, T + 1)[None]]  # (B, T, 3)
         x0, y0, th = self.poses[t, 0:1], self.poses[t, 1:2], self.poses[t, 2:3]
         dx, dy = fut[..., 0] - x0, fut[..., 1] - y0

@@ -54,6 +54,25 @@ class TrainConfig:
     threads: int = 2
     max_v: float = 0.31
     rate_hz: float = 4.0
+    recipe: str = "fast"  # fast | eager (the v1 checkpoint's: plain eager, NCHW, memory-efficient swish)
+
+
+def prepare_model(model, recipe: str):
+    """The training recipe's model layout; the loss and the parameters are the same in both.
+
+    ``fast`` (measured by ``benchmarks/bench_train.py``; the profile of an eager step is ~35 %
+    elementwise ops and ~45 % convolutions): efficientnet_pytorch's plain ``Swish`` instead of its
+    ``MemoryEfficientSwish`` autograd function (the same x·σ(x), whose custom backward recomputes
+    σ and blocks oneDNN's fused paths) and channels-last weights and images for the convolutions.
+    The data loading is ~0.2 % of a step (numpy fancy indexing), so it stays on the main thread.
+    """
+    if recipe == "eager":
+        return model
+    if recipe != "fast":
+        raise ValueError(f"recipe must be fast or eager, not {recipe!r}")
+    for enc in (model.vision_encoder.obs_encoder, model.vision_encoder.goal_encoder):
+        enc.set_swish(memory_efficient=False)
+    return model.to(memory_format=torch.channels_last)
 
 
 def _split(traj_ids: np.ndarray, val_fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -67,6 +86,9 @@ def _split(traj_ids: np.ndarray, val_fraction: float, seed: int) -> tuple[np.nda
 def _losses(model, noise_sched, batch, cfg: TrainConfig, gen: torch.Generator):
     obs = normalize_images(batch["obs"])
     goal = normalize_images(batch["goal"])
+    if cfg.recipe == "fast":
+        obs = obs.contiguous(memory_format=torch.channels_last)
+        goal = goal.contiguous(memory_format=torch.channels_last)
     goal_mask = batch["goal_mask"]
     cond = model("vision_encoder", obs_img=obs, goal_img=goal, input_goal_mask=goal_mask)
     dist_pred = model("dist_pred_net", obsgoal_cond=cond).squeeze(-1)
@@ -91,14 +113,15 @@ def train(cfg: TrainConfig, log=print) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     data = np.load(cfg.dataset)
     frames, poses, tids = data["frames"], data["poses"], data["traj_ids"]
+    labels = data["labels"] if "labels" in data.files else None  # expert (DART) labels
     spec = SampleSpec(metres_per_unit=cfg.max_v / cfg.rate_hz)
     tr_ids, va_ids = _split(tids, cfg.val_fraction, cfg.seed)
-    train_ds = TrajectoryDataset(frames, poses, tids, spec, trajectories=tr_ids)
-    val_ds = TrajectoryDataset(frames, poses, tids, spec, trajectories=va_ids) if len(va_ids) else None
+    train_ds = TrajectoryDataset(frames, poses, tids, spec, trajectories=tr_ids, labels=labels)
+    val_ds = TrajectoryDataset(frames, poses, tids, spec, trajectories=va_ids, labels=labels) if len(va_ids) else None
     log(f"[train] {len(train_ds)} train / {len(val_ds) if val_ds else 0} val samples from {len(frames)} frames")
 
     torch.manual_seed(cfg.seed)
-    model = build_nomad(**cfg.arch)
+    model = prepare_model(build_nomad(**cfg.arch), cfg.recipe)
     model.train()
     opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     sched = get_scheduler("cosine", opt, num_warmup_steps=cfg.warmup_steps, num_training_steps=cfg.steps)

@@ -1,0 +1,179 @@
+"""Training data v2 (DART expert demonstrations) and the fast training recipe: the expert drives
+as the deployment PD does, its labels correct back to the route, the noisy robot never touches
+anything, clutter lies on routes the expert plans around, near starts face an obstacle, labels
+reach the loss, and the fast recipe leaves the loss unchanged."""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import numpy as np
+import pytest
+import torch
+from diffusers import DDPMScheduler
+
+from odg.control.pd import pd_control
+from odg.errors import OdgError
+from odg.planning.global_planner import inflated_costmap, plan_path
+from odg.policy.actions import get_delta, normalize_deltas
+from odg.policy.checkpoint import load_nomad, save_nomad
+from odg.policy.dataset import SampleSpec, TrajectoryDataset
+from odg.policy.expert_data import (
+    ExpertDataConfig,
+    _near_start,
+    add_clutter,
+    expert_command,
+    expert_rollout,
+    integrate,
+    record_room_expert,
+)
+from odg.policy.nomad import build_nomad
+from odg.policy.train import TrainConfig, _losses, prepare_model
+from odg.sim.groundtruth import scene_grid
+from odg.sim.procgen import generate_office
+from odg.sim.world import RobotSpec
+from tests.test_training import true_clearance
+
+ROBOT = RobotSpec()
+DT = 0.25
+STRAIGHT = np.stack([np.linspace(0, 4, 81), np.zeros(81)], 1)
+
+
+def test_expert_command_is_the_deployment_pd_law():
+    # a path straight ahead: full speed, no turn (the PD saturates at max_v, as at deployment)
+    assert expert_command(np.array([0.0, 0.0, 0.0]), STRAIGHT, 0.4, ROBOT.max_v, ROBOT, DT) == pytest.approx(
+        (ROBOT.max_v, 0.0))
+    # off to the right of the path, heading along it: the PD command toward the look-ahead point
+    pose = np.array([1.0, -0.2, 0.0])
+    v, w = expert_command(pose, STRAIGHT, 0.4, ROBOT.max_v, ROBOT, DT)
+    tgt = STRAIGHT[np.argmin(np.linalg.norm(STRAIGHT - pose[:2], axis=1)) + 8]
+    assert (v, w) == pytest.approx(pd_control(tgt - pose[:2], dt=DT, max_v=ROBOT.max_v, max_w=ROBOT.max_w))
+    assert w > 0.5  # turns left, back toward the path
+    # the path behind: turn on the spot at full rate, no forward motion
+    v, w = expert_command(np.array([0.0, 0.0, math.pi]), STRAIGHT, 0.4, ROBOT.max_v, ROBOT, DT)
+    assert v == 0.0 and abs(w) == ROBOT.max_w
+    # a speed cap below max_v is respected
+    assert expert_command(np.array([0.0, 0.0, 0.0]), STRAIGHT, 0.4, 0.2, ROBOT, DT)[0] == pytest.approx(0.2)
+
+
+def test_label_is_the_noise_free_expert_continuation_and_corrects_back():
+    pose = np.array([0.5, 0.25, 0.4])  # perturbed: left of the path and heading away from it
+    lab = expert_rollout(pose, STRAIGHT, 0.4, ROBOT.max_v, ROBOT, DT, 8, 5)
+    p = pose.copy()
+    for k in range(8):  # the label equals driving the expert without noise, in the robot frame
+        p = integrate(p, *expert_command(p, STRAIGHT, 0.4, ROBOT.max_v, ROBOT, DT), DT, 5)
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        d = p[:2] - pose[:2]
+        assert lab[k] == pytest.approx([c * d[0] + s * d[1], -s * d[0] + c * d[1]], abs=1e-9)
+    # DART: the rollout returns toward the route (|y| in the world frame shrinks)
+    assert abs(p[1]) < 0.5 * abs(pose[1])
+    # at full speed the 8-step label is about 8 * max_v * dt long
+    assert np.linalg.norm(np.diff(np.vstack([[0, 0], lab]), axis=0), axis=1).sum() == pytest.approx(
+        8 * ROBOT.max_v * DT, rel=0.1)
+
+
+def test_clutter_lies_on_routes_the_expert_plans_around():
+    base = generate_office(3)
+    lay, pairs = add_clutter(base, np.random.default_rng(3), ExpertDataConfig(clutter=(3, 3)))
+    added = lay.furniture[len(base.furniture):]
+    assert len(added) == len(pairs) >= 2
+    g0, g1 = scene_grid(base), scene_grid(lay)
+    for o, (a, b) in zip(added, pairs):
+        route = plan_path(g0, a, b).points  # the route it was put on, before it existed
+        assert np.min(np.linalg.norm(route - np.asarray(o.center), axis=1)) < 0.6
+        around = plan_path(g1, a, b).points  # the expert's plan knows it
+        assert true_clearance(lay, around).min() > ROBOT.radius
+
+
+def test_near_start_faces_an_obstacle_close_by():
+    lay = generate_office(5)
+    g = scene_grid(lay)
+    clear = inflated_costmap(g, robot_radius=0.17).clearance_m
+    rng = np.random.default_rng(0)
+    cfg = ExpertDataConfig()
+    for _ in range(10):
+        pose = _near_start(clear, g.origin_xy, g.resolution, rng, cfg)
+        c0 = true_clearance(lay, pose[None, :2])[0]
+        assert ROBOT.radius < c0 < 0.40
+        ahead = pose[:2] + 0.15 * np.array([math.cos(pose[2]), math.sin(pose[2])])
+        assert true_clearance(lay, ahead[None])[0] < c0  # facing it: clearance falls straight ahead
+
+
+@pytest.fixture(scope="module")
+def room():
+    cfg = ExpertDataConfig(starts_per_room=2, goals_per_start=2, max_steps_per_traj=30, noise_prob=1.0)
+    return record_room_expert(7, cfg), cfg
+
+
+def test_recorded_room_shapes_and_the_noisy_robot_never_touches(room):
+    d, cfg = room
+    n = len(d["frames"])
+    assert n > 40 and d["frames"].shape == (n, 96, 96, 3) and d["labels"].shape == (n, 8, 2)
+    assert np.isfinite(d["labels"]).all() and d["frames"].std() > 10
+    assert len(np.unique(d["traj_ids"])) >= 3
+    layout, _ = add_clutter(generate_office(7), np.random.default_rng(7), cfg)
+    assert true_clearance(layout, d["poses"][:, :2].astype(float)).min() > ROBOT.radius - 0.01
+    # DART: the executed motion differs from the labels (noise) but stays close to them
+    steps = d["poses"][1:, :2] - d["poses"][:-1, :2]
+    same = d["traj_ids"][1:] == d["traj_ids"][:-1]
+    th = d["poses"][:-1, 2]
+    body = np.stack([np.cos(th) * steps[:, 0] + np.sin(th) * steps[:, 1],
+                     -np.sin(th) * steps[:, 0] + np.cos(th) * steps[:, 1]], 1)[same]
+    err = np.linalg.norm(body - d["labels"][:-1, 0][same], axis=1)
+    assert 1e-4 < err.mean() < 0.05
+
+
+def test_several_goals_per_start_share_the_first_view(room):
+    d, _ = room
+    starts = np.r_[0, np.flatnonzero(np.diff(d["traj_ids"])) + 1]
+    first = d["poses"][starts]
+    same = [(i, j) for i in range(len(starts)) for j in range(i + 1, len(starts)) if np.allclose(first[i], first[j])]
+    assert same, "no two trajectories leave from the same start"
+    i, j = same[0]
+    assert np.array_equal(d["frames"][starts[i]], d["frames"][starts[j]])
+
+
+def test_expert_data_is_train_split_only():
+    with pytest.raises(OdgError, match="train split"):
+        record_room_expert(0, ExpertDataConfig(), split="eval")
+
+
+def test_dataset_uses_the_stored_labels(room):
+    d, _ = room
+    spec = SampleSpec()
+    ds = TrajectoryDataset(d["frames"], d["poses"], d["traj_ids"], spec, labels=d["labels"])
+    t = ds.index[:5]
+    want = normalize_deltas(get_delta(d["labels"][t].astype(np.float64) / spec.metres_per_unit))
+    assert np.allclose(ds.actions(t), want, atol=1e-6)
+    plain = TrajectoryDataset(d["frames"], d["poses"], d["traj_ids"], spec)
+    assert not np.allclose(plain.actions(t), ds.actions(t), atol=1e-3)  # noisy motion != expert label
+
+
+def test_fast_recipe_keeps_the_loss_and_exports_plain_weights(room, tmp_path):
+    d, _ = room
+    ds = TrajectoryDataset(d["frames"], d["poses"], d["traj_ids"], SampleSpec(), labels=d["labels"])
+    rng = np.random.default_rng(0)
+    batch = ds.batch(rng.integers(0, len(ds), 4), rng)
+    noise = DDPMScheduler(num_train_timesteps=10, beta_schedule="squaredcos_cap_v2", clip_sample=True)
+    torch.manual_seed(0)
+    base = build_nomad(width_coefficient=0.1, depth_coefficient=0.1, mha_num_attention_layers=1).eval()
+    losses, grads = {}, {}
+    for recipe in ("eager", "fast"):
+        m = prepare_model(copy.deepcopy(base), recipe)
+        loss = _losses(m, noise, batch, TrainConfig(recipe=recipe), torch.Generator().manual_seed(0))[0]
+        loss.backward()
+        losses[recipe] = float(loss)
+        grads[recipe] = torch.cat([p.grad.flatten() for p in m.parameters() if p.grad is not None])
+        if recipe == "fast":
+            assert m.vision_encoder.obs_encoder._conv_stem.weight.is_contiguous(memory_format=torch.channels_last)
+            path = save_nomad(m, tmp_path / "fast.pth")
+    assert losses["fast"] == pytest.approx(losses["eager"], rel=1e-5)
+    assert torch.allclose(grads["fast"], grads["eager"], rtol=1e-3, atol=1e-6)
+    sd = torch.load(path, map_location="cpu")
+    assert all(v.is_contiguous() for v in sd.values())
+    loaded = load_nomad(path)  # strict load into the plain model
+    assert torch.equal(loaded.state_dict()["vision_encoder.obs_encoder._conv_stem.weight"],
+                       base.state_dict()["vision_encoder.obs_encoder._conv_stem.weight"])
+    with pytest.raises(ValueError, match="recipe"):
+        prepare_model(base, "compiled")
