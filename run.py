@@ -42,24 +42,33 @@ def run(cfg: DictConfig, out_dir: Path) -> dict:
     from odg.eval.episode import prepare_scene, run_episode
     from odg.eval.records import check_record, load_complete_record, remove_stale_temps, write_json_atomic
     from odg.eval.report import build_record, save_outputs
+    from odg.eval.media import MediaRequest
 
     h = config_hash(cfg)
+    media = MediaRequest.of(cfg)  # video=true, logger=rerun: drawn after the episode
     if cfg.get("resume", True):
         done = load_complete_record(out_dir, h)
-        if done is not None:
+        drawn = None if done is None else media.complete_from_disk(out_dir, done)  # None: no saved streams
+        if drawn is not None:
+            for line in drawn:
+                print(line, flush=True)
             print(_line(done) + " (done before: skipped)", flush=True)
             return done
     ensure_writable_dir(out_dir)
     remove_stale_temps(out_dir)  # .episode.json.*.tmp of a writer killed mid-write
     t0 = time.perf_counter()
     parts = build_parts(cfg)
-    policy = load_policy(cfg, parts.robot, parts.settings.rate_hz)
+    # a classical local planner (method=mppi) drives without the policy: no checkpoint needed
+    policy = None if parts.local_planner is not None else load_policy(cfg, parts.robot, parts.settings.rate_hz)
     scene = prepare_scene(parts.layout, int(cfg.path), planner=parts.planner, segmenter=parts.segmenter,
                           mapper=parts.mapper, robot=parts.robot, camera=parts.camera,
                           physics_hz=parts.settings.physics_hz, episode_seed=int(cfg.seed))
+    capture = media.capture(parts)  # None unless video/rerun: the loop is then unchanged
     try:
         result = run_episode(scene, policy, parts.guidance, parts.selector, parts.settings, seed=int(cfg.seed),
                              bev=parts.bev, replanner=parts.replanner, memory=parts.memory,
+                             local_planner=parts.local_planner,
+                             observer=capture,
                              **({} if parts.execution is None else {"execution": parts.execution}))
     finally:
         scene.world.close()
@@ -70,7 +79,10 @@ def run(cfg: DictConfig, out_dir: Path) -> dict:
         from odg.eval.wandb_log import log_episode
 
         log_episode(cfg, rec, out_dir)
-    write_json_atomic(out_dir / "episode.json", rec)  # last: its presence marks the episode done
+    write_json_atomic(out_dir / "episode.json", rec)  # its presence marks the episode done
+    if capture is not None:  # after the record: if drawing fails, a rerun draws from the saved streams
+        for line in media.write(out_dir, rec, scene.grid, capture.streams()):
+            print(line, flush=True)
     print(_line(rec), flush=True)
     return rec
 

@@ -7,6 +7,7 @@ defaults:
   - replanner: none           # set by the method: none = plan once (the paper), onboard = replan
   - execution: sample0        # set by the method: how samples and d̂_trav become the PD waypoint
   - memory: none              # set by the method: none = per-frame BEV (the paper), rolling = obstacle memory
+  - local_planner: none       # set by the method: none = the policy drives, mppi = classical MPPI baseline
   - method: odg_full
   - policy: nomad_sim
   - robot: turtlebot4
@@ -26,11 +27,14 @@ seed: 0          # episode seed: diffusion noise (and odometry noise, if enabled
 sweep_name: ${now:%Y-%m-%d_%H-%M-%S}
 resume: true     # skip an episode whose complete record (same config hash) already exists
 plot: true       # write trajectory.png
+video: false     # write episode.mp4 (+ video_streams.npz to redraw it: runners/video.py)
 
 hydra:
   callbacks:
     results_csv:
       _target_: odg.eval.callbacks.WriteResultsCsv
+    progress:  # one line for a whole multirun on stderr: done/total, failed, skipped, ETA
+      _target_: odg.eval.callbacks.SweepProgress
   run:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${method.name}_${env.name}_p${path}_s${seed}
   sweep:
@@ -42,4 +46,4 @@ hydra:
       override_dirname:
         kv_sep: "="
         item_sep: ","
-        exclude_keys: [sweep, +sweep, sweep_name, resume, plot, hydra.launcher.n_jobs, logger, hydra.searchpath, hydra/launcher]
+        exclude_keys: [sweep, +sweep, sweep_name, resume, plot, video, hydra.launcher.n_jobs, logger, hydra.searchpath, hydra/launcher]

@@ -4,11 +4,16 @@
 # context 3, horizon 8, 96x96 frames). Deviations, all forced by 2 CPU cores:
 #   arch: EfficientNet width/depth 0.35 (same module tree; DESIGN §5 measured ~1 s/step at batch 32)
 #   steps/lr: NoMaD trains far longer at lr 1e-4; our short runs use lr 3e-4 (see README).
-dataset: data/sim_dataset.npz
-out_dir: checkpoints/train
-export: odg/assets/nomad_sim.pth
+#   recipe: fast = plain swish + channels-last (same loss, benchmarks/bench_train.py); eager = v1's.
+# v2 (this file): DART expert data (runners/make_dataset.py --recipe expert), exported as
+# nomad_sim_v2 until it passes runners/eval_policy.py's gates; v1 was trained with
+#   dataset=data/sim_dataset.npz recipe=eager steps=4000 export=odg/assets/nomad_sim.pth
+dataset: data/sim_dataset_v2.npz
+out_dir: checkpoints/train_v2
+export: odg/assets/nomad_sim_v2.pth
+recipe: fast
 arch: {width_coefficient: 0.35, depth_coefficient: 0.35}
-steps: 2000
+steps: 6000
 batch_size: 32
 lr: 3.0e-4
 weight_decay: 0.01
@@ -22,7 +27,7 @@ val_every: 200
 save_every: 100
 max_minutes: 0
 seed: 0
-threads: 2
+threads: 1        # 1: a second core stays free for evaluation; 2 OMP threads stall badly when the cores are shared
 max_v: 0.31
 rate_hz: 4.0
 hydra:

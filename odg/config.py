@@ -36,11 +36,11 @@ def register_resolvers() -> None:
 register_resolvers()
 
 # keys that do not change an episode's result (excluded from its hash)
-_NON_RESULT_KEYS = ("hydra", "logger", "resume", "plot", "sweep_name")
+_NON_RESULT_KEYS = ("hydra", "logger", "resume", "plot", "video", "sweep_name")
 # groups added after records existed, whose default option changes nothing: left out of the hash
 # when at that option, so adding the group does not invalidate finished episodes
 _NEUTRAL_DEFAULTS = {"replanner": "odg.planning.replan.NoReplanner"}
-_NEUTRAL_EMPTY = ("memory",)  # groups whose default option is empty (nothing added)
+_NEUTRAL_EMPTY = ("memory", "local_planner")  # groups whose default option is empty (nothing added)
 
 
 def config_hash(cfg: DictConfig) -> str:

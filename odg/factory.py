@@ -32,6 +32,7 @@ class Parts:
     replanner: Any = None  # None: plan once (the paper)
     execution: Any = None  # None: NoMaD's sample 0
     memory: Any = None  # None: per-frame BEV (the paper)
+    local_planner: Any = None  # None: the policy drives; else a classical planner (method=mppi)
 
 
 def instantiate_part(node: DictConfig, group: str) -> Any:
@@ -73,6 +74,7 @@ def build_parts(cfg: DictConfig) -> Parts:
         replanner=None if cfg.get("replanner") is None else instantiate_part(cfg.replanner, "replanner"),
         execution=None if cfg.get("execution") is None else instantiate_part(cfg.execution, "execution"),
         memory=instantiate_part(cfg.memory, "memory") if cfg.get("memory") else None,
+        local_planner=instantiate_part(cfg.local_planner, "local_planner") if cfg.get("local_planner") else None,
     )
 
 

@@ -62,6 +62,7 @@ RULES: list[tuple[str, str, str]] = [
     ("seed", "int in [0, 2^32)", ""),
     ("resume", "bool", ""),
     ("plot", "bool", ""),
+    ("video", "bool", ""),
     ("sweep_name", "str", ""),
     ("odometry_noise_level", "float >= 0", ""),  # the noise knob k of +sweep=odometry_noise
     # ---------------------------------------------------------------- every group
@@ -105,6 +106,28 @@ RULES: list[tuple[str, str, str]] = [
     ("replanner.clear_start_m", "float >= 0", "m"),
     ("replanner.robot_radius", "float > 0", "m"),
     ("replanner.bev_margin", "float >= 0", "m"),
+    # ---------------------------------------------------------------- local planner (conf/local_planner)
+    ("local_planner.max_v", "float > 0", "m/s"),  # ${robot.max_v}
+    ("local_planner.max_w", "float > 0", "rad/s"),  # ${robot.max_w}
+    ("local_planner.v_min", "float <= 0", "m/s"),
+    ("local_planner.horizon", "int >= 1", "steps"),
+    ("local_planner.num_samples", "int >= 2", ""),
+    ("local_planner.iterations", "int >= 1", ""),
+    ("local_planner.temperature", "float > 0", ""),
+    ("local_planner.gamma", "float >= 0", ""),
+    ("local_planner.primitives_v", "float[] in [0, 1]", ""),  # fractions of max_v
+    ("local_planner.primitives_w", "int >= 0", ""),
+    ("local_planner.primitives_turn_steps", "float[] >= 1", "steps"),
+    ("local_planner.noise_v", "float > 0", "m/s"),
+    ("local_planner.noise_w", "float > 0", "rad/s"),
+    ("local_planner.w_*", "float >= 0", ""),  # cost weights
+    ("local_planner.heading_radius", "float >= 0", "m"),
+    ("local_planner.clearance_decay", "float >= 0", "1/m"),
+    ("local_planner.unknown_factor", "float > 0", ""),
+    ("local_planner.obstacle_factor", "float > 0", ""),
+    ("local_planner.inflation_factor", "float >= 0", ""),
+    ("local_planner.log_rollouts", "int >= 0", ""),
+    ("local_planner.threads", "int >= 1 | null", ""),
     # ---------------------------------------------------------------- policy
     ("policy.name", "str", ""),
     ("policy.checkpoint", "str", ""),  # path to the .pth file
@@ -153,6 +176,7 @@ RULES: list[tuple[str, str, str]] = [
     ("episode.odometry_noise.*", "float >= 0", ""),  # standard deviations
     # ---------------------------------------------------------------- logger
     ("logger.wandb", "bool", ""),
+    ("logger.rerun", "bool", ""),
     ("logger.project", "str", ""),
     ("logger.mode", "str", ""),
     # ---------------------------------------------------------------- conventions (any group)

@@ -10,6 +10,11 @@ dir, then writes ``table_<env>.md`` / ``table_<env>.tex`` per env (``noobs`` -> 
 Markdown tables and the summary. Generated layouts (``procgen_0``, ``procgen_1``, ...) are pooled
 into one table per family (``table_procgen.*``).
 
+It may run while the sweep is going: when the sweep dir's ``multirun.yaml`` names jobs that have
+no record yet, it first prints a progress table (done / expected / failed per method, env, path)
+and each Markdown table ends with a note that the sweep is incomplete
+(``odg/analysis/sweep_progress.py``).
+
 With ``--ci``, or by default when every (method, env, path) cell holds n >= 5 episodes, it also
 writes ``table_ci.md/.tex`` (per method ``mean [95 % bootstrap CI]`` of SR, Clo., CR, SPL over
 all episodes, and per env when there are several) and ``table_paired.md/.tex`` (``odg_full``
@@ -31,6 +36,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from odg.cli import user_errors  # noqa: E402
+from odg.errors import OdgError  # noqa: E402
 
 AUTO_CI_N = 5  # the CI tables are written by default from this many episodes per cell
 
@@ -52,7 +58,12 @@ def main(argv=None) -> int:
         from odg.analysis.stats import min_cell_count, with_families
         from odg.analysis.tables import all_tables, summary_text
 
-        records = load_sweep_records(args.sweep_dir)
+        try:
+            records = load_sweep_records(args.sweep_dir)
+        except OdgError:
+            _print_progress(args.sweep_dir)  # a sweep that has no record yet: still say what it expects
+            raise
+        progress = _print_progress(args.sweep_dir, records)  # a sweep still running: each cell so far
         from_archive = args.sweep_dir.is_file()
         sweep = args.sweep_dir.parent if from_archive else args.sweep_dir
         csv = write_results_csv(sweep, records)
@@ -61,6 +72,10 @@ def main(argv=None) -> int:
         out = args.out or sweep
         out.mkdir(parents=True, exist_ok=True)
         for env, (md, tex) in all_tables(pooled).items():
+            if progress is not None and not progress.complete:
+                from odg.analysis.sweep_progress import incomplete_note
+
+                md += incomplete_note(progress)
             (out / f"table_{env}.md").write_text(md)
             (out / f"table_{env}.tex").write_text(tex)
             print(md)
@@ -80,6 +95,23 @@ def main(argv=None) -> int:
         if args.wandb:
             _log_wandb(df, sweep)
     return 0
+
+
+def _print_progress(sweep_dir: Path, records=None):
+    """Print the per-cell progress table of a sweep dir whose sweep config (``multirun.yaml``) is
+    known and not finished (a one-line note when it is); returns its :class:`SweepCells` or None."""
+    if not sweep_dir.is_dir():
+        return None
+    from odg.analysis.sweep_progress import progress_markdown, sweep_cells
+
+    progress = sweep_cells(sweep_dir, records)
+    if progress is None:
+        return None
+    if progress.complete:
+        print(f"[tables] sweep complete: {progress.done}/{progress.expected} episodes")
+    else:
+        print(progress_markdown(progress))
+    return progress
 
 
 def _write_ci_tables(df, out: Path) -> None:

@@ -13,8 +13,8 @@ from odg.factory import build_parts
 
 ROOT = Path(__file__).resolve().parents[1]
 CONF = ROOT / "conf"
-GROUPS = ("env", "method", "guidance", "selector", "replanner", "execution", "memory", "policy", "robot", "camera", "mapper",
-          "planner", "segmenter", "logger", "episode")
+GROUPS = ("env", "method", "guidance", "selector", "replanner", "execution", "memory", "local_planner", "policy",
+          "robot", "camera", "mapper", "planner", "segmenter", "logger", "episode")
 
 TRAV = "odg.selection.traversability.TraversabilitySelector"
 PASS = "odg.selection.passthrough.PassThroughSelector"
@@ -28,6 +28,7 @@ METHODS = {
     "odg_full_guidance_only": (DIRECTION, TRAV, ("first", "sample")),  # the earlier reading of §3.3.2
     "odg_replan": (DIRECTION, TRAV, ("aligned", "selected")),  # odg_full + replanning (beyond the paper)
     "odg_plus": (DIRECTION, "odg.selection.graded.GradedTraversabilitySelector", ("aligned", "selected")),
+    "mppi": ("odg.guidance.base.NoGuidance", PASS, ("first", "sample")),  # + local_planner=mppi: no policy
 }
 
 

@@ -27,7 +27,8 @@ from conftest import ROOT, TINY_ENV, run_cli
 def one_line_error(r, *needles: str) -> str:
     """Assert the run failed with exactly one ``error: ...`` line naming every needle."""
     assert r.returncode != 0, (r.returncode, r.stdout[-2000:], r.stderr[-2000:])
-    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    # a sweep's progress lines (odg/eval/sweep_monitor.py) are not error output
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip() and not ln.startswith("[sweep] ")]
     assert len(lines) == 1, r.stderr
     line = lines[0]
     assert line.startswith("error: "), line
@@ -269,6 +270,7 @@ def test_sweep_with_a_bad_cell_runs_the_others(launcher, tiny_conf_dir, tiny_che
     with open(sweep / "results.csv") as f:
         assert [row["seed"] for row in csv.DictReader(f)] == ["0"]
     assert "[sweep] 1 cell(s) failed" in r.stdout
+    assert "[sweep] 2/2 episodes (done 1, failed 1, skipped 0)" in r.stderr  # the sweep's progress line
 
 
 # ----------------------------------------------------------------------------- records

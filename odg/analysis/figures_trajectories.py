@@ -29,6 +29,7 @@ from odg.analysis.results import METHOD_TEXT, ordered_methods
 METHOD_COLORS: dict[str, str] = {
     "nomad": "#e377c2",
     "navidiffusor": "#1f77b4",
+    "mppi": "#8c564b",  # brown: the classical baseline
     "odg_noca": "#ff7f0e",
     "odg_full": "#d62728",
     "odg_replan": "#1a237e",  # navy: the full method's extension
@@ -230,7 +231,23 @@ def figure_for(env: str, path: int, records, grid) -> Figure:
     return fig
 
 
-CONTACT_STYLE = {"post_map_obstacle": ("X", "#d62728"), "furniture": ("s", "#8c564b"), "wall": ("^", "#7f7f7f")}
+CONTACT_STYLE = {"post_map_obstacle": ("X", "#d62728"), "furniture": ("s", "#8c564b"), "wall": ("^", "#7f7f7f"),
+                 "moving_obstacle": ("P", "#008b8b")}
+MOVER_COLOR = "#008b8b"  # dark cyan: a moving obstacle's walk (odg/sim/movers.py)
+
+
+def draw_movers(ax, record) -> None:
+    """Each moving obstacle's walk (``moving_obstacles`` of a dynamic-obstacle record): its body
+    at the start (hollow) and the end (filled) of the walk, joined by an arrow."""
+    from matplotlib.patches import Circle
+
+    for i, m in enumerate(record.get("moving_obstacles") or []):
+        (sx, sy), (ex, ey), r = m["start_xy"], m["end_xy"], float(m.get("radius", 0.25))
+        ax.add_patch(Circle((sx, sy), r, fill=False, ec=MOVER_COLOR, lw=1.2, zorder=3,
+                            label="moving obstacle (walk)" if i == 0 else None))
+        ax.add_patch(Circle((ex, ey), r, fc=MOVER_COLOR, ec=MOVER_COLOR, alpha=0.35, zorder=3))
+        ax.annotate("", xy=(ex, ey), xytext=(sx, sy), zorder=3,
+                    arrowprops=dict(arrowstyle="->", color=MOVER_COLOR, lw=1.2, ls=":"))
 
 
 def draw_contacts(ax, record) -> None:
@@ -259,6 +276,7 @@ def plot_episode(record, grid) -> Figure:
     color = method_color(m)
     draw_grid(ax, grid)
     draw_obstacles(ax, [record])
+    draw_movers(ax, record)
     draw_plan(ax, record)
     draw_replans(ax, record)
     draw_run(ax, record, color, annotate=True)

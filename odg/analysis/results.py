@@ -8,6 +8,7 @@ lives in :mod:`odg.analysis.archive` (re-exported here), which also writes and r
 
 from __future__ import annotations
 
+import math
 import os
 import tempfile
 import warnings
@@ -18,12 +19,13 @@ import pandas as pd
 from odg.analysis.archive import collect_records  # lives there; also importable from here
 
 #: Method keys in the paper's row order (Tables 1 and 2).
-METHOD_ORDER: tuple[str, ...] = ("nomad", "navidiffusor", "odg_noca", "odg_full", "odg_full_guidance_only",
+METHOD_ORDER: tuple[str, ...] = ("nomad", "navidiffusor", "mppi", "odg_noca", "odg_full", "odg_full_guidance_only",
                                  "odg_replan", "odg_plus")
 #: Paper row names (LaTeX) of the known methods.
 METHOD_LATEX: dict[str, str] = {
     "nomad": "NoMaD (exploration)",
     "navidiffusor": "NaviDiffusor (goal guid.)",
+    "mppi": "MPPI local planner (classical)",
     "odg_noca": r"ODG-NoMaD w/o coll.\ avoid.",
     "odg_full": "ODG-NoMaD (full)",
     "odg_full_guidance_only": r"ODG-NoMaD (full), $\hat{d}_{trav}$ to guidance only",
@@ -108,6 +110,11 @@ def records_to_frame(records: list[dict], with_env_seed: bool = False) -> pd.Dat
     df = pd.DataFrame(rows, columns=list(COLUMNS))
     if any("obstacles_reseeded" in r for r in records):  # scene re-drawn per episode (stats clusters)
         df["obstacles_reseeded"] = [r.get("obstacles_reseeded") is True for r in records]
+    if any("moving_collisions" in r for r in records):  # moving obstacles (odg/sim/movers.py); NaN elsewhere
+        df["moving_collided"] = [float(r["moving_collisions"] > 0) if "moving_collisions" in r else math.nan
+                                 for r in records]
+        df["min_moving_clearance_m"] = [math.nan if r.get("min_moving_clearance_m") is None
+                                        else float(r["min_moving_clearance_m"]) for r in records]
     if with_env_seed:
         df["env_seed"] = pd.array([env_seed_of(r) for r in records], dtype="Int64")
         df["condition"] = [condition_of(r) for r in records]

@@ -22,7 +22,14 @@ METRICS: tuple[tuple[str, str, int, bool], ...] = (
     ("CR", "collided", 2, False),
     ("SPL", "spl", 3, True),
 )
-ENV_TITLE = {"noobs": "Env-NoObs", "randobs": "Env-RandObs", "procgen": "Env-ProcGen"}
+#: beside CR in an env whose records have moving obstacles (odg/sim/movers.py): the share of
+#: episodes that touched one, and the mean closest approach to one (m, footprint to footprint)
+MOVING_METRICS: tuple[tuple[str, str, int, bool], ...] = (
+    ("MCR", "moving_collided", 2, False),
+    ("MClr.", "min_moving_clearance_m", 2, True),
+)
+ENV_TITLE = {"noobs": "Env-NoObs", "randobs": "Env-RandObs", "procgen": "Env-ProcGen",
+             "randobs_dynamic": "Env-RandObs-Dynamic"}
 ENV_LABEL_PREFIX = "tab:env_"
 PAPER_CLOSENESS_RATIO = "~7x"
 
@@ -43,16 +50,25 @@ def env_title(env: str) -> str:
     return ENV_TITLE.get(env, env)
 
 
+def metrics_for(df: pd.DataFrame, env: str) -> tuple[tuple[str, str, int, bool], ...]:
+    """:data:`METRICS`, with :data:`MOVING_METRICS` after CR where ``env`` has moving obstacles."""
+    if "moving_collided" not in df.columns or not df.loc[df["env"] == env, "moving_collided"].notna().any():
+        return METRICS
+    i = [m[0] for m in METRICS].index("CR") + 1
+    return METRICS[:i] + MOVING_METRICS + METRICS[i:]
+
+
 def aggregate(df: pd.DataFrame, env: str) -> pd.DataFrame:
     """Means per method (rows, paper order) x (path, metric label) columns for one env; cells
     without runs are NaN. Run counts: :func:`run_counts`."""
     sub = df[df["env"] == env]
+    metrics = metrics_for(df, env)
     methods = ordered_methods(sub["method"].unique())
     paths = sorted(int(p) for p in sub["path"].unique())
-    cols = pd.MultiIndex.from_product([paths, [m[0] for m in METRICS]], names=["path", "metric"])
+    cols = pd.MultiIndex.from_product([paths, [m[0] for m in metrics]], names=["path", "metric"])
     out = pd.DataFrame(index=pd.Index(methods, name="method"), columns=cols, dtype=float)
     for (method, path), g in sub.groupby(["method", "path"]):
-        for label, src, _, _ in METRICS:
+        for label, src, _, _ in metrics:
             out.loc[method, (int(path), label)] = pd.to_numeric(g[src], errors="coerce").astype(float).mean()
     return out
 
@@ -73,11 +89,11 @@ def _n_text(df: pd.DataFrame, env: str, latex: bool) -> str:
     return f"{lo}$--${hi}" if latex else f"{lo}-{hi}"
 
 
-def _cells(agg: pd.DataFrame) -> dict[tuple[str, int, str], tuple[str, bool]]:
+def _cells(agg: pd.DataFrame, metrics=METRICS) -> dict[tuple[str, int, str], tuple[str, bool]]:
     """(method, path, metric) -> (formatted value, bold)."""
     cells = {}
     for path in agg.columns.get_level_values("path").unique():
-        for label, _, dec, higher in METRICS:
+        for label, _, dec, higher in metrics:
             col = agg[(path, label)]
             rounded = col.round(dec)
             valid = rounded.dropna()
@@ -95,12 +111,14 @@ def table_markdown(df: pd.DataFrame, env: str) -> str:
     """The paper table of ``env`` as a Markdown table (bold as ``**x**``, missing as ``-``),
     preceded by a one-line bold title with n and followed by nothing (ends with a newline)."""
     agg = aggregate(df, env)
+    metrics = metrics_for(df, env)
     paths = list(agg.columns.get_level_values("path").unique())
-    cells = _cells(agg)
-    head = ["Method"] + [f"P{p} {m[0]}" for p in paths for m in METRICS]
+    cells = _cells(agg, metrics)
+    head = ["Method"] + [f"P{p} {m[0]}" for p in paths for m in metrics]
+    moving = ", MCR ↓, MClr. [m] ↑" if metrics != METRICS else ""
     lines = [
         f"**{env_title(env)}** — mean over n = {_n_text(df, env, False)} runs per path "
-        "(SR ↑, Clo. [m] ↓, CR ↓, SPL ↑; best per path–metric in bold)",
+        f"(SR ↑, Clo. [m] ↓, CR ↓{moving}, SPL ↑; best per path–metric in bold)",
         "",
         "| " + " | ".join(head) + " |",
         "|" + "|".join([":---"] + ["---:"] * (len(head) - 1)) + "|",
@@ -108,7 +126,7 @@ def table_markdown(df: pd.DataFrame, env: str) -> str:
     for method in agg.index:
         row = [METHOD_TEXT.get(method, method)]
         for p in paths:
-            for label, *_ in METRICS:
+            for label, *_ in metrics:
                 text, bold = cells[(method, p, label)]
                 row.append("-" if not text else (f"**{text}**" if bold else text))
         lines.append("| " + " | ".join(row) + " |")
@@ -130,19 +148,24 @@ def table_caption_latex(df: pd.DataFrame, env: str) -> str:
     else:
         head = (rf"Performance in \emph{{{latex_escape(env)}}} for the "
                 rf"{_NUMBER_WORDS.get(npaths, str(npaths))} start--goal pairs, each averaged over $n={n}$ runs.")
+    if metrics_for(df, env) != METRICS:
+        return head + _LATEX_CAPTION_TAIL.replace(
+            r"SPL $\uparrow$.", r"MCR: share of runs touching a moving obstacle $\downarrow$; MClr.: closest "
+            r"approach to one in metres $\uparrow$; SPL $\uparrow$.")
     return head + _LATEX_CAPTION_TAIL
 
 
 def table_latex(df: pd.DataFrame, env: str) -> str:
     """The paper table of ``env`` as a booktabs ``table*`` (label ``tab:env_<env>``)."""
     agg = aggregate(df, env)
+    metrics = metrics_for(df, env)
     paths = list(agg.columns.get_level_values("path").unique())
-    cells = _cells(agg)
-    k = len(METRICS)
+    cells = _cells(agg, metrics)
+    k = len(metrics)
     spec = "l " + " ".join("c" * k for _ in paths)
     group = " & ".join(rf"\multicolumn{{{k}}}{{c}}{{Path~{p}}}" for p in paths)
     cmid = " ".join(rf"\cmidrule(lr){{{2 + i * k}-{1 + (i + 1) * k}}}" for i in range(len(paths)))
-    head = " & ".join(["Method"] + [m[0] for _ in paths for m in METRICS])
+    head = " & ".join(["Method"] + [m[0] for _ in paths for m in metrics])
     lines = [
         r"\begin{table*}[t]",
         r"\centering",
@@ -160,7 +183,7 @@ def table_latex(df: pd.DataFrame, env: str) -> str:
     for method in agg.index:
         row = [METHOD_LATEX.get(method, latex_escape(method))]
         for p in paths:
-            for label, *_ in METRICS:
+            for label, *_ in metrics:
                 text, bold = cells[(method, p, label)]
                 row.append("--" if not text else (rf"\textbf{{{text}}}" if bold else text))
         lines.append(" & ".join(row) + r" \\")
@@ -197,7 +220,7 @@ def summary_text(df: pd.DataFrame) -> str:
         for method in ordered_methods(sub["method"].unique()):
             g = sub[sub["method"] == method]
             vals = []
-            for label, src, dec, _ in METRICS:
+            for label, src, dec, _ in metrics_for(df, env):
                 v = pd.to_numeric(g[src], errors="coerce").astype(float).mean()
                 vals.append(f"{label} {v:.{dec}f}" if not pd.isna(v) else f"{label} -")
             lines.append(f"  {method:<14s} n={len(g):<3d} " + "  ".join(vals))

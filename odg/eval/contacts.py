@@ -17,6 +17,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 KINDS = ("wall", "furniture", "post_map_obstacle")
+MOVING_KIND = "moving_obstacle"  # odg/sim/movers.py; counted only in episodes that have movers
 IMPACT_PENETRATION_M = 0.005
 IMPACT_FORCE_N = 20.0
 IMPACT_PUSH_M = 0.02
@@ -92,12 +93,12 @@ class ContactLog:
         return self.events
 
 
-def summarise(events: list[ContactEvent]) -> dict:
-    """Per-kind counts of events and impacts (every kind present, zeros included)."""
+def summarise(events: list[ContactEvent], kinds: tuple[str, ...] = KINDS) -> dict:
+    """Per-kind counts of events and impacts (every kind of ``kinds`` present, zeros included)."""
     n = Counter(e.kind for e in events)
     imp = Counter(e.kind for e in events if e.impact)
-    return {"collisions_by_kind": {k: int(n.get(k, 0)) for k in KINDS},
-            "impacts_by_kind": {k: int(imp.get(k, 0)) for k in KINDS},
+    return {"collisions_by_kind": {k: int(n.get(k, 0)) for k in kinds},
+            "impacts_by_kind": {k: int(imp.get(k, 0)) for k in kinds},
             "grazes": int(sum(1 for e in events if not e.impact)),
             "impacts": int(sum(1 for e in events if e.impact))}
 

@@ -32,11 +32,13 @@ from odg.planning.replan import NoReplanner, ReplanEvent
 from odg.planning.segment import Segmentation, segment_path
 from odg.planning.waypoints import ActiveWaypointTracker, body_direction
 from odg.policy.runtime import PolicyRunner
+from odg.eval.capture import StepObservation
 from odg.eval.contacts import ContactEvent, ContactLog
 from odg.eval.metrics import EpisodeMetrics, compute_metrics
 from odg.eval.timing import StageClock
 from odg.sim.groundtruth import scene_grid
 from odg.sim.layout import Layout, Obstacle
+from odg.sim.movers import episode_crossings
 from odg.sim.obstacles import place_random_obstacles
 from odg.sim.odometry import Odometry, OdometryNoise
 from odg.sim.world import DepthFrame, OnboardCameraSpec, RobotSpec, World
@@ -172,6 +174,7 @@ def prepare_scene(
         post = list(layout.post_map_obstacles.fixed) + place_random_obstacles(layout, planned, all_reachable)
         world.add_post_map_obstacles(post, mass=layout.post_map_obstacles.mass)
         free, tg = true_free_of(post)
+        world.add_movers(episode_crossings(layout, path_index, planned[path_index - 1], post, episode_seed, robot.radius))
         p = layout.path(path_index)
         try:
             ell = shortest_path_length(free, tg.resolution, tg.origin_xy, p.start[:2], p.goal)
@@ -204,6 +207,7 @@ class EpisodeResult:
     contact_time_s: float = 0.0  # time in contact with anything but the floor
     post_map_clearance_m: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (K,) closest approach
     post_map_displacement_m: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (K,) pushed by, at the end
+    moving: list[dict] = field(default_factory=list)  # each moving obstacle's crossing and closest approach
 
     @property
     def num_replans(self) -> int:
@@ -232,12 +236,17 @@ def run_episode(
     replanner=None,
     execution: Execution = Execution(),
     memory=None,
+    observer=None,
+    local_planner=None,
 ) -> EpisodeResult:
     """The 4 Hz control loop of DESIGN §1 on a prepared scene. ``replanner`` (default
     :class:`~odg.planning.replan.NoReplanner`: plan once, as the paper) may replace the path;
     ``execution`` turns the samples and d̂_trav into the controller's waypoint (default: NoMaD's
     sample 0); ``memory`` (default None: the paper's per-frame BEV) adds past frames registered
-    by odometry (:class:`~odg.mapping.obstacle_memory.ObstacleMemory`)."""
+    by odometry (:class:`~odg.mapping.obstacle_memory.ObstacleMemory`). ``observer`` (default None:
+    not called) gets a :class:`~odg.eval.capture.StepObservation` per cycle (video, Rerun).
+    ``local_planner`` (default None: the policy drives) replaces policy, guidance and PD with a
+    classical planner's ``plan(pose, active, d_hat, bev, dt)`` (:mod:`odg.control.mppi`)."""
     world = scene.world
     robot = world.robot_spec
     dt = 1.0 / settings.rate_hz
@@ -250,7 +259,10 @@ def run_episode(
     odo = Odometry(start, settings.odometry_noise, seed=seed)
     tracker = ActiveWaypointTracker(scene.segmentation.points, scene.segmentation.breakpoints)
     gen = torch.Generator().manual_seed(int(seed))
-    policy.reset()
+    if local_planner is None:
+        policy.reset()
+    else:  # a classical local planner drives instead of the policy (beyond the paper)
+        local_planner.reset(int(seed))
     if hasattr(selector, "reset"):  # a stateful selector starts each episode afresh
         selector.reset()
     if memory is not None:
@@ -259,7 +271,7 @@ def run_episode(
     replanner.reset(scene.grid, scene.segmentation, goal, scene.planner, scene.segmenter)
     replanning = bool(getattr(replanner, "active", True))  # NoReplanner: not called at all
     needs_bev = getattr(selector, "needs_bev", True)  # a pass-through selector needs no BEV
-    make_bev = needs_bev or (replanning and getattr(replanner, "needs_bev", True))
+    make_bev = needs_bev or local_planner is not None or (replanning and getattr(replanner, "needs_bev", True))
     guided = guidance.active
 
     traj, odom = [world.true_pose()], [odo.pose.copy()]
@@ -290,17 +302,24 @@ def run_episode(
                 new = replanner.observe(pose, grid, fallback, (steps - 1) * dt)
             if new is not None:
                 tracker = ActiveWaypointTracker(new.points, new.breakpoints)
-        with clock("encode"):
-            policy.observe(frame.rgb)  # context of frames, goal masked
-        with clock("sample"):
-            target = _target(pose, active, direction, policy.metres_per_unit)
-            out = policy.act(gen, guidance.bind(target) if guided else None, guidance.guide_steps)  # Eq. 2-6
-        with clock("control"):
-            deviated = sel is not None and (sel.fallback or sel.phi_deg != 0.0)
-            k, wp, turn = execution.waypoint(out.positions_m, target.direction, deviated, settings.waypoint_index)
-            v, w = pd_control(wp, dt=dt, max_v=robot.max_v, max_w=robot.max_w)
-            if turn:
-                v, w = 0.0, math.copysign(robot.max_w, wp[1])
+        if local_planner is not None:  # (v, w) from the planner on the BEV; out.positions_m[0] is its plan
+            with clock("local_plan"):
+                out = local_planner.plan(pose, active, d_hat, grid, dt)
+            v, w, k = out.v, out.w, 0
+            wp = out.plan_xy[min(settings.waypoint_index, len(out.plan_xy) - 1)]
+            log["rollouts"].append(np.round(out.positions_m, 2).tolist())
+        else:
+            with clock("encode"):
+                policy.observe(frame.rgb)  # context of frames, goal masked
+            with clock("sample"):
+                target = _target(pose, active, direction, policy.metres_per_unit)
+                out = policy.act(gen, guidance.bind(target) if guided else None, guidance.guide_steps)  # Eq. 2-6
+            with clock("control"):
+                deviated = sel is not None and (sel.fallback or sel.phi_deg != 0.0)
+                k, wp, turn = execution.waypoint(out.positions_m, target.direction, deviated, settings.waypoint_index)
+                v, w = pd_control(wp, dt=dt, max_v=robot.max_v, max_w=robot.max_w)
+                if turn:
+                    v, w = 0.0, math.copysign(robot.max_w, wp[1])
         with clock("physics"):
             res = world.step(v, w, dt)
         odo.integrate(res.increments)
@@ -319,6 +338,9 @@ def run_episode(
         log["waypoint"].append(wp.tolist())
         log["cmd"].append([v, w])
         log["clearance_m"].append(float(res.post_map_clearance_m.min()) if res.post_map_clearance_m.size else None)
+        if observer is not None:  # video / Rerun capture (odg/eval/capture.py)
+            observer(StepObservation(steps, (steps - 1) * dt, traj[-2], odom[-2], frame, grid, d_hat, sel, direction,
+                                     out.positions_m, int(k), wp, (v, w), active, tracker.points))
         if np.hypot(*(odo.pose[:2] - goal)) <= settings.stop_radius:
             stopped = True
             break
@@ -333,4 +355,4 @@ def run_episode(
                          dict(log), replans=list(replanner.events),
                          onboard_obstacles_xy=replanner.onboard_obstacles_xy(), contacts=events,
                          contact_time_s=contacts.contact_time_s, post_map_clearance_m=clearance,
-                         post_map_displacement_m=np.atleast_1d(displacement))
+                         post_map_displacement_m=np.atleast_1d(displacement), moving=world.mover_records())

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from odg.eval.contacts import CONTACT_RULES, summarise
+from odg.eval.contacts import CONTACT_RULES, KINDS, MOVING_KIND, summarise
 from odg.eval.episode import EpisodeResult, Scene
 
 SCALARS = ("success", "closeness_m", "collided", "collisions", "spl", "path_length_m", "shortest_path_m",
@@ -26,7 +26,7 @@ def contact_fields(result: EpisodeResult) -> dict:
     disp = np.asarray(result.post_map_displacement_m, dtype=np.float64)
     finite = clear[np.isfinite(clear)]
     return {
-        **summarise(result.contacts),
+        **summarise(result.contacts, KINDS + ((MOVING_KIND,) if result.moving else ())),
         "contact_time_s": round(float(result.contact_time_s), 4),
         "min_clearance_m": round(float(finite.min()), 4) if finite.size else None,  # None: never within 1 m
         "post_map_clearance_m": _finite_or_none(clear),
@@ -34,7 +34,20 @@ def contact_fields(result: EpisodeResult) -> dict:
         "post_map_displacement_m": _finite_or_none(disp),
         "contacts": [e.to_dict() for e in result.contacts],
         "contact_rules": dict(CONTACT_RULES),
+        **moving_fields(result),
     }
+
+
+def moving_fields(result: EpisodeResult) -> dict:
+    """Only in episodes with moving obstacles (odg/sim/movers.py; none in the paper's envs): the
+    robot's closest approach to any of them (footprint to footprint, true scene; None if never
+    within 5 m), its contact events with them, and each mover's crossing and schedule."""
+    if not result.moving:
+        return {}
+    clear = [m["min_clearance_m"] for m in result.moving if m["min_clearance_m"] is not None]
+    return {"min_moving_clearance_m": min(clear) if clear else None,
+            "moving_collisions": sum(1 for e in result.contacts if e.kind == MOVING_KIND),
+            "moving_obstacles": list(result.moving)}
 
 
 def build_record(cfg: DictConfig, config_hash: str, scene: Scene, result: EpisodeResult, wall_total_s: float) -> dict:

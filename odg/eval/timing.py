@@ -9,7 +9,7 @@ from collections import defaultdict
 import numpy as np
 
 #: stages that make up one control cycle (physics is the simulator, not the robot's computer)
-CYCLE_STAGES = ("render", "bev_select", "replan", "encode", "sample", "control")
+CYCLE_STAGES = ("render", "bev_select", "replan", "encode", "sample", "control", "local_plan")
 
 
 class StageClock:

@@ -97,6 +97,27 @@ class PostMapObstacles:
 
 
 @dataclass(frozen=True)
+class DynamicObstacles:
+    """Person-sized kinematic obstacles that walk across the episode's planned route after
+    mapping (beyond the paper; ``odg/sim/movers.py``). ``count`` 0 = none (every paper env)."""
+
+    count: int = 0
+    seed: int = 0
+    reseed_per_episode: bool = False  # True: crossings drawn from (seed, path, episode seed)
+    shape: str = "cylinder"  # cylinder (radius) | box (2 radius x 2 radius footprint)
+    radius: float = 0.25
+    height: float = 1.7
+    speed_range: tuple[float, float] = (0.3, 0.6)  # m/s, drawn per mover
+    trigger_distance: float = 2.0  # the walk starts when the robot is this close to the crossing
+    lateral_distance: float = 1.5  # it walks from this far on one side of the route to the other
+    angle_jitter_deg: float = 30.0  # crossing angle: perpendicular +- up to this
+    route_fraction: tuple[float, float] = (0.35, 0.75)  # where on the route (arc-length fraction)
+
+
+DYNAMIC_SHAPES = ("cylinder", "box")
+
+
+@dataclass(frozen=True)
 class PathSpec:
     start: tuple[float, float, float]  # x, y, yaw_deg
     goal: tuple[float, float]
@@ -111,6 +132,7 @@ class Layout:
     post_map_obstacles: PostMapObstacles = field(default_factory=PostMapObstacles)
     overhead_cameras: tuple[OverheadCameraSpec, ...] = (OverheadCameraSpec(),)
     source: str = "<layout>"
+    dynamic_obstacles: DynamicObstacles = field(default_factory=DynamicObstacles)
 
     def path(self, index: int) -> PathSpec:
         """1-based path index as on the command line (``path=1``)."""
@@ -195,6 +217,48 @@ def point_obstacle_distance(xy: Sequence[float], obstacle: Obstacle) -> float:
     from shapely.geometry import Point, Polygon
 
     return float(Polygon(obstacle.footprint()).distance(Point(float(xy[0]), float(xy[1]))))
+
+
+def parse_dynamic_obstacles(node: Any, source: str = "<layout>") -> DynamicObstacles:
+    """Validate an env's ``dynamic_obstacles`` block (absent or null: none)."""
+    ctx, w, d = _Ctx(source), "dynamic_obstacles", DynamicObstacles()
+    if node is None:
+        return d
+    if not isinstance(node, Mapping):
+        raise ctx.fail(w, f"expected a mapping, got {node!r}")
+    unknown = sorted(set(node) - set(DynamicObstacles.__dataclass_fields__))
+    if unknown:
+        raise ctx.fail(f"{w}.{unknown[0]}", f"unknown field; known: {', '.join(DynamicObstacles.__dataclass_fields__)}")
+    shape = node.get("shape", d.shape)
+    if shape not in DYNAMIC_SHAPES:
+        raise ctx.fail(f"{w}.shape", f"unknown shape {shape!r}; choose one of {', '.join(DYNAMIC_SHAPES)}")
+    reseed = node.get("reseed_per_episode", d.reseed_per_episode)
+    if not isinstance(reseed, bool):
+        raise ctx.fail(f"{w}.reseed_per_episode", f"must be true or false, got {reseed!r}")
+
+    def pair(key, lo_bound):
+        v = ctx.vec(node.get(key, getattr(d, key)), 2, f"{w}.{key}")
+        if not lo_bound <= v[0] <= v[1]:
+            raise ctx.fail(f"{w}.{key}", f"expected [lo, hi] with {lo_bound} <= lo <= hi, got {list(v)}")
+        return v
+
+    out = DynamicObstacles(
+        count=ctx.integer(node.get("count", d.count), f"{w}.count"),
+        seed=ctx.integer(node.get("seed", d.seed), f"{w}.seed"),
+        reseed_per_episode=reseed, shape=shape,
+        radius=ctx.number(node.get("radius", d.radius), f"{w}.radius", positive=True),
+        height=ctx.number(node.get("height", d.height), f"{w}.height", positive=True),
+        speed_range=pair("speed_range", 1e-9),
+        trigger_distance=ctx.number(node.get("trigger_distance", d.trigger_distance), f"{w}.trigger_distance", positive=True),
+        lateral_distance=ctx.number(node.get("lateral_distance", d.lateral_distance), f"{w}.lateral_distance", positive=True),
+        angle_jitter_deg=ctx.number(node.get("angle_jitter_deg", d.angle_jitter_deg), f"{w}.angle_jitter_deg", nonneg=True),
+        route_fraction=pair("route_fraction", 0.0),
+    )
+    if out.route_fraction[1] > 1.0:
+        raise ctx.fail(f"{w}.route_fraction", f"must lie in [0, 1], got {list(out.route_fraction)}")
+    if out.angle_jitter_deg >= 90.0:
+        raise ctx.fail(f"{w}.angle_jitter_deg", f"must be < 90 (the walk must cross the route), got {out.angle_jitter_deg}")
+    return out
 
 
 def parse_layout(node: Mapping, source: str = "<layout>") -> Layout:
@@ -291,6 +355,7 @@ def parse_layout(node: Mapping, source: str = "<layout>") -> Layout:
         name=name, room=room, furniture=furniture, paths=tuple(paths),
         post_map_obstacles=PostMapObstacles(fixed=fixed, random=random, mass=mass, reseed_per_episode=reseed),
         overhead_cameras=tuple(cams), source=source,
+        dynamic_obstacles=parse_dynamic_obstacles(node.get("dynamic_obstacles"), source),
     )
 
 
@@ -378,5 +443,10 @@ def layout_from_cfg(env_cfg: Any) -> Layout:
         extra = [k for k in _GENERATED_FIELDS if k in node]
         if extra:
             raise LayoutError(f"{src}: {extra[0]}: not allowed beside generator (the generator makes the layout)")
-        return generated_layout(node["generator"], node.get("name"), src)
+        layout = generated_layout(node["generator"], node.get("name"), src)
+        if node.get("dynamic_obstacles") is None:
+            return layout
+        from dataclasses import replace
+
+        return replace(layout, dynamic_obstacles=parse_dynamic_obstacles(node["dynamic_obstacles"], src))
     return parse_layout(node, source=src)

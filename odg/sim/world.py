@@ -30,12 +30,14 @@ WALL_COLOR = (0.85, 0.83, 0.78)
 
 
 CLEARANCE_PROBE_M = 1.0  # closest-approach queries look this far (beyond: inf)
+MOVER_PROBE_M = 5.0  # ... and this far for moving obstacles (odg/sim/movers.py)
 
 
 @dataclass(frozen=True)
 class BodyInfo:
     """What a body is: ``name`` (``wall_2``, ``table_0``, ``post_map_1:box``), ``kind``
-    (``wall`` | ``furniture`` | ``post_map_obstacle``) and its index within that kind."""
+    (``wall`` | ``furniture`` | ``post_map_obstacle`` | ``moving_obstacle``) and its index within
+    that kind (a moving obstacle is ``moving_0:person``)."""
 
     name: str
     kind: str
@@ -156,6 +158,8 @@ class World:
         self.post_map_groups: list[list[int]] = []  # body ids of each post-map obstacle, in order
         self.bodies: dict[int, BodyInfo] = {}  # every body the robot can touch: name and kind
         self.robot_id: int | None = None
+        self.movers: list = []  # (Mover, body id) of each moving obstacle (odg/sim/movers.py)
+        self.time_s = 0.0  # physics time stepped so far (the movers' clock)
         self._build_walls()
         for i, f in enumerate(layout.furniture):
             ids = self._add_obstacle(f, mass=0.0)
@@ -236,6 +240,34 @@ class World:
             self.bodies.update({b: BodyInfo(f"post_map_{k}:{o.kind}", "post_map_obstacle", k) for b in ids})
             self.movable_bodies += ids
             self.post_map_groups.append(ids)
+
+    def add_movers(self, crossings: list) -> None:
+        """Add kinematic moving obstacles (:class:`~odg.sim.movers.Crossing`) after the overhead
+        capture: mass-0 bodies whose pose :meth:`step` sets before every physics sub-step from
+        their schedule (:class:`~odg.sim.movers.Mover`), so they never yield to the robot."""
+        from odg.sim.movers import KIND, Mover
+
+        for c in crossings:
+            rgba = self._color("person", None) if self._rng_colors is not None else (0.25, 0.3, 0.75, 1.0)
+            if c.shape == "box":
+                b = self._box((*c.start_xy, c.height / 2), (c.radius, c.radius, c.height / 2), c.yaw, rgba, 0.0)
+            else:
+                col = self.bc.createCollisionShape(p.GEOM_CYLINDER, radius=c.radius, height=c.height)
+                vis = self.bc.createVisualShape(p.GEOM_CYLINDER, radius=c.radius, length=c.height, rgbaColor=list(rgba))
+                b = self.bc.createMultiBody(0.0, col, vis, [*c.start_xy, c.height / 2],
+                                            self.bc.getQuaternionFromEuler([0, 0, c.yaw]))
+            self.bodies[b] = BodyInfo(c.name, KIND, c.index)
+            self.movers.append((Mover(c, self.robot_spec.max_v), b))
+
+    def _move_movers(self, t_s: float, robot_xy) -> None:
+        for m, b in self.movers:
+            x, y = m.update(t_s, robot_xy)
+            self.bc.resetBasePositionAndOrientation(
+                b, [x, y, m.crossing.height / 2], self.bc.getQuaternionFromEuler([0, 0, m.crossing.yaw]))
+
+    def mover_records(self) -> list[dict]:
+        """:meth:`~odg.sim.movers.Mover.record` of every moving obstacle (empty without them)."""
+        return [m.record() for m, _ in self.movers]
 
     def post_map_positions(self) -> np.ndarray:
         """(K, 2) current floor position of each post-map obstacle (its first body's base)."""
@@ -327,7 +359,10 @@ class World:
         for k in range(n):
             yaw = prev[2]
             self.bc.resetBaseVelocity(self.robot_id, [v * math.cos(yaw), v * math.sin(yaw), 0.0], [0.0, 0.0, w])
+            if self.movers:  # where their schedules put them at the end of this sub-step
+                self._move_movers(self.time_s + self.physics_dt, prev[:2])
             self.bc.stepSimulation()
+            self.time_s += self.physics_dt
             pos, orn = self.bc.getBasePositionAndOrientation(self.robot_id)
             roll, pitch, yaw_new = self.bc.getEulerFromQuaternion(orn)
             if abs(roll) > 1e-3 or abs(pitch) > 1e-3 or abs(pos[2] - h) > 1e-3:
@@ -347,6 +382,9 @@ class World:
             contact_substeps += int(bool(here))
             if self.post_map_groups:
                 clearance = np.minimum(clearance, self.post_map_clearance())
+            for m, b in self.movers:
+                for c in self.bc.getClosestPoints(self.robot_id, b, MOVER_PROBE_M):
+                    m.min_clearance_m = min(m.min_clearance_m, float(c[8]))
             cur = np.array([pos[0], pos[1], yaw_new])
             d = cur[:2] - prev[:2]
             c_, s_ = math.cos(prev[2]), math.sin(prev[2])
