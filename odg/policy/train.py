@@ -63,8 +63,12 @@ def prepare_model(model, recipe: str):
     ``fast`` (measured by ``benchmarks/bench_train.py``; the profile of an eager step is ~35 %
     elementwise ops and ~45 % convolutions): efficientnet_pytorch's plain ``Swish`` instead of its
     ``MemoryEfficientSwish`` autograd function (the same x·σ(x), whose custom backward recomputes
-    σ and blocks oneDNN's fused paths) and channels-last weights and images for the convolutions.
-    The data loading is ~0.2 % of a step (numpy fancy indexing), so it stays on the main thread.
+    σ in Python-level ops), channels-last weights and images for the convolutions, and the
+    symmetric "same" paddings folded into the convolutions (a ``ZeroPad2d`` followed by an
+    unpadded conv is the conv with that padding: one copy less forward and backward). The data
+    loading is ~0.2 % of a step (numpy fancy indexing), so it stays on the main thread; neither
+    ``torch.compile`` (no gain here) nor bf16 autocast (slower on this CPU, and a different loss)
+    is used.
     """
     if recipe == "eager":
         return model
@@ -72,6 +76,13 @@ def prepare_model(model, recipe: str):
         raise ValueError(f"recipe must be fast or eager, not {recipe!r}")
     for enc in (model.vision_encoder.obs_encoder, model.vision_encoder.goal_encoder):
         enc.set_swish(memory_efficient=False)
+        for mod in enc.modules():
+            pad = getattr(mod, "static_padding", None)
+            if isinstance(pad, torch.nn.ZeroPad2d):
+                left, right, top, bottom = pad.padding
+                if left == right and top == bottom:
+                    mod.padding = (top, left)
+                    mod.static_padding = torch.nn.Identity()
     return model.to(memory_format=torch.channels_last)
 
 
