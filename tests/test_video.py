@@ -165,3 +165,91 @@ def test_a_missing_video_package_fails_before_the_episode_in_one_line(monkeypatc
     with pytest.raises(OdgError, match="pip install imageio imageio-ffmpeg"):
         MediaRequest.of(_compose("video=true"))
     assert MediaRequest.of(_compose()) == MediaRequest()  # nothing wanted: nothing checked
+
+
+@pytest.fixture(scope="module")
+def dynamic_episode_dir(tmp_path_factory, tiny_checkpoint):
+    """A real 5 s odg_full episode on randobs_dynamic path 1 (video=true, logger=rerun, tiny
+    checkpoint): its person is triggered at the start and walks from step 16 on."""
+    import run as run_module
+
+    d = tmp_path_factory.mktemp("video_dynamic")
+    cfg = _compose("method=odg_full", "env=randobs_dynamic", "path=1", "episode.time_budget_s=5", "video=true",
+                   "logger=rerun", "plot=false", f"policy.checkpoint={tiny_checkpoint}", "policy.engine=eager")
+    rec = run_module.run(cfg, d)
+    assert rec["steps"] == 20 and len(rec["moving_obstacles"]) == 1
+    return d
+
+
+def _schedule_xy(m: dict, t_s: np.ndarray) -> np.ndarray:
+    """Where the record's mover was at ``t_s`` (odg.sim.movers.Mover.position from its record)."""
+    s, e = np.asarray(m["start_xy"]), np.asarray(m["end_xy"])
+    length = np.linalg.norm(e - s)
+    walked = np.clip((t_s - m["start_t_s"]) * m["speed"], 0.0, length) if m["start_t_s"] is not None else 0 * t_s
+    return s + walked[:, None] * (e - s) / length
+
+
+def test_streams_hold_each_mover_where_it_was_when_the_frame_was_taken(dynamic_episode_dir):
+    from odg.analysis.video_streams import VideoStreams
+
+    rec = json.loads((dynamic_episode_dir / "episode.json").read_text())
+    m = rec["moving_obstacles"][0]
+    s = VideoStreams.load(dynamic_episode_dir / "video_streams.npz")
+    assert s.movers_xy.shape == (rec["steps"], 1, 2)
+    np.testing.assert_allclose(s.mover_radius, [m["radius"]])
+    np.testing.assert_allclose(s.movers_xy[0, 0], m["start_xy"], atol=1e-12)  # step 1: standing at its start
+    t = np.arange(rec["steps"]) / s.rate_hz  # the frame times
+    np.testing.assert_allclose(s.movers_xy[:, 0], _schedule_xy(m, t), atol=1e-3)  # start_t_s is rounded to 0.1 ms
+    assert np.linalg.norm(s.movers_xy[-1, 0] - m["start_xy"]) > 2 * m["radius"]  # it walked off its start disc
+
+
+def test_panel_c_draws_the_mover_as_a_disc_where_it_is_and_old_streams_still_render(dynamic_episode_dir, tmp_path):
+    from odg.analysis.episode_video import EpisodeFrames
+    from odg.analysis.figures_trajectories import MOVER_COLOR
+    from odg.analysis.video_streams import VideoStreams
+    from odg.mapping.grid import OccupancyGrid
+
+    rec = json.loads((dynamic_episode_dir / "episode.json").read_text())
+    grid = OccupancyGrid.load_npz(dynamic_episode_dir / "map.npz")
+    s = VideoStreams.load(dynamic_episode_dir / "video_streams.npz")
+    color = np.array([int(MOVER_COLOR[k:k + 2], 16) for k in (1, 3, 5)])
+
+    def share_of_mover_color(frames, i, xy):
+        """Share of the pixels within half the mover's radius of ``xy`` in panel (c) of frame ``i``."""
+        img = frames.render(i).astype(int)
+        ax = frames.fig.axes[2]
+        cx, cy = ax.transData.transform(xy)
+        rpx = 0.5 * (ax.transData.transform((xy[0] + s.mover_radius[0], xy[1]))[0] - cx)
+        rows, cols = np.mgrid[: img.shape[0], : img.shape[1]]
+        disc = np.hypot(cols + 0.5 - cx, img.shape[0] - (rows + 0.5) - cy) <= rpx
+        return float((np.abs(img[disc] - color).max(axis=1) <= 8).mean())
+
+    frames = EpisodeFrames(rec, grid, s)
+    assert "moving obstacle" in [t.get_text() for t in frames.fig.legends[0].get_texts()]
+    first, last = s.movers_xy[0, 0], s.movers_xy[-1, 0]
+    assert share_of_mover_color(frames, 0, first) > 0.6  # at its start on the first frame ...
+    assert share_of_mover_color(frames, len(s) - 1, last) > 0.6  # ... where it walked to on the last
+    assert share_of_mover_color(frames, len(s) - 1, first) == 0.0  # ... and no longer at its start
+    # a streams file written before the movers were kept renders, without them
+    old = tmp_path / "old_streams.npz"
+    with np.load(dynamic_episode_dir / "video_streams.npz") as z:
+        np.savez(old, **{k: z[k] for k in z.files if k not in ("movers_xy", "mover_radius")})
+    s_old = VideoStreams.load(old)
+    assert s_old.movers_xy.shape == (len(s), 0, 2) and s_old.mover_radius.shape == (0,)
+    frames_old = EpisodeFrames(rec, grid, s_old)
+    assert "moving obstacle" not in [t.get_text() for t in frames_old.fig.legends[0].get_texts()]
+    assert share_of_mover_color(frames_old, 0, first) == 0.0
+
+
+def test_rerun_logs_the_movers_per_step_only_where_there_are_movers(dynamic_episode_dir, episode_dir):
+    from rerun.chunk import RrdReader
+
+    def rows(d):
+        out = {}
+        for chunk in RrdReader(d / "episode.rrd").stream():
+            out[chunk.entity_path] = out.get(chunk.entity_path, 0) + chunk.num_rows
+        return out
+
+    rec = json.loads((dynamic_episode_dir / "episode.json").read_text())
+    assert rows(dynamic_episode_dir)["/world/movers"] == rec["steps"]
+    assert "/world/movers" not in rows(episode_dir)  # noobs: none

@@ -5,7 +5,8 @@ up) with the selector's candidate fan (admissible rays light, blocked rays red),
 direction d̂ (white), the selected d̂_trav (gold), the policy's sampled trajectories (the
 executed one thick) and its PD waypoint; (c) the overhead occupancy grid (what the planner saw)
 with the post-map obstacles where they started, the global path being followed, the active
-waypoint, the trajectory so far, the robot and its samples in the world frame.
+waypoint, the trajectory so far, the robot and its samples in the world frame, and each moving
+obstacle (odg/sim/movers.py) where it was at the step, a disc of its radius.
 
 Drawn from a record (``episode.json``), its ``map.npz`` grid and its
 :class:`~odg.analysis.video_streams.VideoStreams`. One :class:`~matplotlib.figure.Figure` with an
@@ -27,10 +28,10 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
-from matplotlib.patches import Polygon
+from matplotlib.patches import Circle, Polygon
 
-from odg.analysis.figures_trajectories import (GOAL_COLOR, OBSTACLE_COLOR, PLANNED_COLOR, REPLANNED_COLOR,
-                                               method_color)
+from odg.analysis.figures_trajectories import (GOAL_COLOR, MOVER_COLOR, OBSTACLE_COLOR, PLANNED_COLOR,
+                                               REPLANNED_COLOR, method_color)
 from odg.analysis.video_streams import VideoStreams
 
 SIZE_PX = (1440, 400)  # width, height: multiples of 16 (H.264 macro blocks), so no resize
@@ -174,6 +175,10 @@ class EpisodeFrames:
         goal = rec.get("goal")
         if goal is not None:
             ax.plot(goal[0], goal[1], ls="none", marker="*", ms=13, mfc=GOAL_COLOR, mec="k", zorder=8, label="goal")
+        s = self.s
+        self._movers = [a(ax, ax.add_patch(Circle((math.nan, math.nan), float(r), fc=MOVER_COLOR, ec="k", lw=0.6,
+                                                  label="moving obstacle" if j == 0 else None)))
+                        for j, r in enumerate(s.mover_radius[: s.movers_xy.shape[1]])]
         self._path = a(ax, ax.plot([], [], ls=":", lw=1.6, color=REPLANNED_COLOR)[0])
         self._map_samples = a(ax, ax.add_collection(LineCollection([], lw=0.8, colors=[_SAMPLE_COLOR])))
         self._trail = a(ax, ax.plot([], [], color=method_color(str(rec.get("method", ""))), lw=1.8,
@@ -228,6 +233,8 @@ class EpisodeFrames:
         trail = self.traj[: i + 1, :2] if len(self.traj) > i else s.pose[: i + 1, :2]
         self._trail.set_data(trail[:, 0], trail[:, 1])
         self._robot.set_data([pose[0]], [pose[1]])
+        for disc, xy in zip(self._movers, s.movers_xy[i]):
+            disc.set_center((float(xy[0]), float(xy[1])))
         self._heading.set_data([pose[0], pose[0] + 0.35 * math.cos(pose[2])],
                                [pose[1], pose[1] + 0.35 * math.sin(pose[2])])
         self._active.set_data([s.active[i][0]], [s.active[i][1]])

@@ -87,8 +87,8 @@ def env_seed_of(record: dict):
 
 #: config keys that define the *method* (or do not change the episode): everything else in an
 #: episode's config is its condition, which paired comparisons must hold equal
-_METHOD_KEYS = ("method", "guidance", "selector", "replanner", "execution", "memory", "hydra", "logger", "resume", "plot",
-               "sweep_name")
+_METHOD_KEYS = ("method", "guidance", "selector", "replanner", "execution", "memory", "local_planner", "hydra", "logger",
+               "resume", "plot", "video", "sweep_name")
 
 
 def condition_of(record: dict) -> str:

@@ -22,13 +22,16 @@ saved as ``video_streams.npz`` beside the record, so a video can be drawn again 
 ``path_id``        (N,) i4            index of the global path followed: ``paths`` (M, 2)
                                       stacked, path m is ``paths[path_start[m]:path_start[m+1]]``
 ``rate_hz``        ()                 control rate (the video's frame rate)
+``movers_xy``      (N, K, 2) f8       true floor position of each moving obstacle when the frame
+                                      was taken (odg/sim/movers.py); ``mover_radius`` (K,) f4;
+                                      K = 0 without movers (and in files written before them)
 =================  =================  ==========================================================
 """
 
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, fields
+from dataclasses import MISSING, dataclass, fields
 from pathlib import Path
 
 import numpy as np
@@ -57,6 +60,14 @@ class VideoStreams:
     paths: np.ndarray
     path_start: np.ndarray
     rate_hz: float
+    movers_xy: np.ndarray | None = None  # None: (N, 0, 2)
+    mover_radius: np.ndarray | None = None  # None: (0,)
+
+    def __post_init__(self) -> None:
+        if self.movers_xy is None:
+            self.movers_xy = np.zeros((len(self.rgb), 0, 2))
+        if self.mover_radius is None:
+            self.mover_radius = np.zeros(0, np.float32)
 
     def __len__(self) -> int:
         return int(len(self.rgb))
@@ -77,10 +88,10 @@ class VideoStreams:
     @classmethod
     def load(cls, path: str | Path) -> "VideoStreams":
         with np.load(path) as z:
-            missing = [f.name for f in fields(cls) if f.name not in z.files]
+            missing = [f.name for f in fields(cls) if f.name not in z.files and f.default is MISSING]
             if missing:
                 raise ValueError(f"{path}: not a video-streams file (no {', '.join(missing)})")
-            vals = {f.name: z[f.name] for f in fields(cls)}
+            vals = {f.name: z[f.name] for f in fields(cls) if f.name in z.files}  # optional: newer keys
         vals["bev_resolution"] = float(vals["bev_resolution"])
         vals["rate_hz"] = float(vals["rate_hz"])
         return cls(**vals)

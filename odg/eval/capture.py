@@ -9,7 +9,7 @@ episode, outside the loop's timing (:mod:`odg.eval.media`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Callable
 
 import numpy as np
@@ -36,6 +36,8 @@ class StepObservation:
     cmd: tuple[float, float]  # (v, w)
     active: np.ndarray  # (2,) active path waypoint (world)
     path: np.ndarray  # (P, 2) the global path being followed (world)
+    movers_xy: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # (K, 2) moving obstacles at t_s
+    mover_radius: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (K,) their radii
 
 
 class StreamCapture:
@@ -48,10 +50,11 @@ class StreamCapture:
         self._bev_fn, self._radius, self._rate = bev, float(robot_radius), float(rate_hz)
         self._rows: dict[str, list] = {k: [] for k in (
             "rgb", "bev", "positions_m", "sample", "waypoint", "d_hat", "direction", "fan_headings",
-            "fan_admissible", "pose", "odom", "active", "cmd", "path_id")}
+            "fan_admissible", "pose", "odom", "active", "cmd", "path_id", "movers_xy")}
         self._paths: list[np.ndarray] = []
         self._last_path = None
         self._bev_geom = (np.zeros(2), 0.05)
+        self._mover_radius = np.zeros(0)
 
     def __call__(self, ob: StepObservation) -> None:
         r = self._rows
@@ -75,6 +78,8 @@ class StreamCapture:
         r["odom"].append(np.asarray(ob.odom_pose, dtype=np.float64))
         r["active"].append(np.asarray(ob.active, dtype=np.float64))
         r["cmd"].append(np.asarray(ob.cmd, dtype=np.float32))
+        r["movers_xy"].append(np.asarray(ob.movers_xy, dtype=np.float64).reshape(-1, 2))
+        self._mover_radius = np.asarray(ob.mover_radius, dtype=np.float32)
         if ob.path is not self._last_path:  # a replanner replaced the path (or the first step)
             self._paths.append(np.asarray(ob.path, dtype=np.float64).copy())
             self._last_path = ob.path
@@ -109,4 +114,5 @@ class StreamCapture:
             active=stack("active", (2,), np.float64), cmd=stack("cmd", (2,), np.float32),
             path_id=np.asarray(r["path_id"], np.int32), paths=np.concatenate(paths).reshape(-1, 2),
             path_start=start.astype(np.int64), rate_hz=self._rate,
+            movers_xy=stack("movers_xy", (0, 2), np.float64), mover_radius=self._mover_radius,
         )

@@ -339,8 +339,9 @@ def run_episode(
         log["cmd"].append([v, w])
         log["clearance_m"].append(float(res.post_map_clearance_m.min()) if res.post_map_clearance_m.size else None)
         if observer is not None:  # video / Rerun capture (odg/eval/capture.py)
+            mxy, mr = world.mover_discs((steps - 1) * dt)  # where the movers were at the frame
             observer(StepObservation(steps, (steps - 1) * dt, traj[-2], odom[-2], frame, grid, d_hat, sel, direction,
-                                     out.positions_m, int(k), wp, (v, w), active, tracker.points))
+                                     out.positions_m, int(k), wp, (v, w), active, tracker.points, mxy, mr))
         if np.hypot(*(odo.pose[:2] - goal)) <= settings.stop_radius:
             stopped = True
             break

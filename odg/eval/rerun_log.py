@@ -10,7 +10,8 @@ Drawn from the same :class:`~odg.analysis.video_streams.VideoStreams` as the vid
   with, in its body frame, ``world/robot/body``, ``world/robot/samples`` (the policy's
   trajectories, the executed one magenta), ``world/robot/d_hat``, ``world/robot/d_trav``,
   ``world/robot/waypoint``; ``world/trajectory`` and ``world/odometry`` (so far),
-  ``world/active_waypoint``, ``world/path`` (the path followed, after a replan too);
+  ``world/active_waypoint``, ``world/path`` (the path followed, after a replan too),
+  ``world/movers`` (moving obstacles, spheres of their radius; only in episodes with movers);
   ``camera/rgb``; ``bev/grid`` (forward up) with ``bev/fan``, ``bev/samples``, ``bev/d_hat``,
   ``bev/d_trav`` in its pixel coordinates; scalars ``cmd/v``, ``cmd/w``, ``selection/phi_deg``.
 """
@@ -31,6 +32,7 @@ ENTITIES = ("world/map", "world/planned_path", "world/goal", "world/robot", "wor
             "bev/fan", "cmd/v")
 _Z = 0.02  # lines drawn just above the floor
 _EXEC, _SAMPLE = (255, 50, 255), (90, 190, 255)
+_MOVER = (0, 139, 139)  # figures_trajectories.MOVER_COLOR
 
 
 def _xyz(xy: np.ndarray, z: float = _Z) -> np.ndarray:
@@ -143,6 +145,9 @@ def _log_steps(rr, rec, record: dict, s: VideoStreams) -> None:
         rec.log("world/trajectory", rr.LineStrips3D([_xyz(traj[: i + 1, :2])], colors=[(214, 39, 40)], radii=0.02))
         rec.log("world/odometry", rr.LineStrips3D([_xyz(s.odom[: i + 1, :2])], colors=[(120, 120, 120)], radii=0.01))
         rec.log("world/active_waypoint", rr.Points3D(_xyz(s.active[i]), colors=[(255, 255, 255)], radii=0.06))
+        if s.movers_xy.shape[1]:  # standing on the floor
+            r = np.asarray(s.mover_radius, np.float32)
+            rec.log("world/movers", rr.Points3D(np.column_stack([s.movers_xy[i], r]), radii=r, colors=[_MOVER]))
         if int(s.path_id[i]) != last_path:
             last_path = int(s.path_id[i])
             rec.log("world/path", rr.LineStrips3D([_xyz(s.path(i), 0.03)], colors=[(23, 190, 207)], radii=0.012))

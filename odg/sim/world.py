@@ -269,6 +269,13 @@ class World:
         """:meth:`~odg.sim.movers.Mover.record` of every moving obstacle (empty without them)."""
         return [m.record() for m, _ in self.movers]
 
+    def mover_discs(self, t_s: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(K, 2) floor position of each moving obstacle at time ``t_s`` (default: now; a time
+        already stepped is exact, the schedules being deterministic once seen) and (K,) radii."""
+        t = self.time_s if t_s is None else float(t_s)
+        xy = np.array([m.position(t) for m, _ in self.movers], dtype=np.float64).reshape(-1, 2)
+        return xy, np.array([m.crossing.radius for m, _ in self.movers], dtype=np.float64)
+
     def post_map_positions(self) -> np.ndarray:
         """(K, 2) current floor position of each post-map obstacle (its first body's base)."""
         return np.array([self.bc.getBasePositionAndOrientation(g[0])[0][:2] for g in self.post_map_groups],
