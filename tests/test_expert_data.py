@@ -163,7 +163,7 @@ def test_fast_recipe_keeps_the_loss_and_exports_plain_weights(room, tmp_path):
         m = prepare_model(copy.deepcopy(base), recipe)
         loss = _losses(m, noise, batch, TrainConfig(recipe=recipe), torch.Generator().manual_seed(0))[0]
         loss.backward()
-        losses[recipe] = float(loss)
+        losses[recipe] = float(loss.detach())
         grads[recipe] = torch.cat([p.grad.flatten() for p in m.parameters() if p.grad is not None])
         if recipe == "fast":
             assert m.vision_encoder.obs_encoder._conv_stem.weight.is_contiguous(memory_format=torch.channels_last)

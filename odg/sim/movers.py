@@ -38,6 +38,7 @@ import numpy as np
 
 from odg.errors import LayoutError
 from odg.sim.layout import DynamicObstacles, Layout, Obstacle
+from odg.sim.obstacles import point_at_fraction
 
 MIN_APPROACH_M = 0.8  # shortest walk up to the route a crossing may be cut to
 EXIT_GAP_M = 0.05  # past the route: the mover's body this far beyond the robot's (see exit_distance)
@@ -144,19 +145,6 @@ def crossing_rng(spec: DynamicObstacles, path_index: int, episode_seed: int = 0)
     return np.random.default_rng(np.random.SeedSequence(key))
 
 
-def _point_at_fraction(route: np.ndarray, u: float) -> tuple[np.ndarray, np.ndarray]:
-    seg = np.diff(route, axis=0)
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(seg, axis=1))])
-    target = u * s[-1]
-    i = int(np.clip(np.searchsorted(s, target) - 1, 0, len(seg) - 1))
-    t = 0.0 if s[i + 1] == s[i] else (target - s[i]) / (s[i + 1] - s[i])
-    # tangent over ~0.3 m of route either side: a grid path's single steps zig-zag
-    a = route[int(np.clip(np.searchsorted(s, target - 0.3), 0, len(route) - 1))]
-    b = route[int(np.clip(np.searchsorted(s, target + 0.3), 0, len(route) - 1))]
-    tan = b - a if np.linalg.norm(b - a) > 1e-9 else seg[i]
-    return route[i] + t * seg[i], tan / max(float(np.linalg.norm(tan)), 1e-12)
-
-
 class _Clearance:
     """Is a disc of radius ``r`` clear of walls and obstacles (shapely, vectorised)?"""
 
@@ -231,7 +219,7 @@ def plan_crossings(
 
     def walk(k, u, angle, side, need_in, need_out):
         """The crossing for one draw, or None if it does not fit."""
-        c, tan = _point_at_fraction(route, u)
+        c, tan = point_at_fraction(route, u, tangent_window_m=0.3)
         d = _walk_direction(tan, angle, side)
         if not clear.free(c)[0]:
             return None

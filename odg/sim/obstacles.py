@@ -19,14 +19,21 @@ from odg.sim.layout import Layout, Obstacle, point_obstacle_distance
 PALETTE = ((0.85, 0.2, 0.2), (0.9, 0.6, 0.1), (0.6, 0.2, 0.7), (0.1, 0.6, 0.7))
 
 
-def _point_at_fraction(path: np.ndarray, u: float) -> tuple[np.ndarray, np.ndarray]:
+def point_at_fraction(path: np.ndarray, u: float, tangent_window_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """The point at arc-length fraction ``u`` of ``path`` and the unit tangent there: of its own
+    segment (``tangent_window_m`` 0, as the post-map placement always did) or of the chord over
+    ± ``tangent_window_m`` of route (a grid path's single steps zig-zag)."""
     seg = np.diff(path, axis=0)
     s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(seg, axis=1))])
     target = u * s[-1]
     i = int(np.clip(np.searchsorted(s, target) - 1, 0, len(seg) - 1))
     t = 0.0 if s[i + 1] == s[i] else (target - s[i]) / (s[i + 1] - s[i])
-    tangent = seg[i] / max(np.linalg.norm(seg[i]), 1e-9)
-    return path[i] + t * seg[i], tangent
+    if tangent_window_m <= 0:
+        return path[i] + t * seg[i], seg[i] / max(np.linalg.norm(seg[i]), 1e-9)
+    a = path[int(np.clip(np.searchsorted(s, target - tangent_window_m), 0, len(path) - 1))]
+    b = path[int(np.clip(np.searchsorted(s, target + tangent_window_m), 0, len(path) - 1))]
+    tan = b - a if np.linalg.norm(b - a) > 1e-9 else seg[i]
+    return path[i] + t * seg[i], tan / max(float(np.linalg.norm(tan)), 1e-12)
 
 
 def place_random_obstacles(
@@ -48,7 +55,7 @@ def place_random_obstacles(
             size = float(rng.uniform(*spec.size_range))
             height = float(rng.uniform(*spec.height_range))
             if spec.near_path:
-                c, tangent = _point_at_fraction(route, float(rng.uniform(0.3, 0.7)))
+                c, tangent = point_at_fraction(route, float(rng.uniform(0.3, 0.7)))
                 normal = np.array([-tangent[1], tangent[0]])
                 c = c + normal * rng.normal(0.0, spec.lateral_offset)
             else:
