@@ -61,3 +61,21 @@ def test_shipped_policy_explores_without_touching_anything(tmp_path):
     assert path_m >= 2.3, f"the policy drove only {path_m:.2f} m in 15 s (measured 4.65 m)"
     assert away_m >= 2.3 and away_m >= 0.5 * path_m, f"ended {away_m:.2f} m from the start after {path_m:.2f} m"
     assert rec["contact_time_s"] / rec["sim_time_s"] < 0.05, rec["contact_time_s"]
+
+
+def test_named_policies_point_at_their_checkpoints():
+    """policy=nomad_sim_v1 stays pinned to the v1 weights (today's default); the v2 candidate
+    loads strictly and is the DART-data, fast-recipe run its sidecar says."""
+    from hydra import compose, initialize_config_dir
+
+    import odg.config  # noqa: F401  (resolvers)
+
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        v1 = compose("config", overrides=["policy=nomad_sim_v1"]).policy
+        v2 = compose("config", overrides=["policy=nomad_sim_v2"]).policy
+    assert v1.checkpoint == str(CKPT) and v1.name == "nomad_sim_v1"
+    assert v2.checkpoint == str(ROOT / "odg" / "assets" / "nomad_sim_v2.pth")
+    meta = read_sidecar(v2.checkpoint)
+    assert meta["trained_steps"] == 3500 and meta["train_config"]["recipe"] == "fast"
+    assert meta["train_config"]["dataset"].endswith("sim_dataset_v2.npz")
+    load_nomad(v2.checkpoint)  # strict
