@@ -16,7 +16,7 @@ from odg.errors import LayoutError
 from odg.eval.contacts import KINDS, ContactLog
 from odg.eval.episode import EpisodeSettings, prepare_scene, run_episode
 from odg.eval.report import contact_fields
-from odg.guidance.base import CostGuidance
+from tests.test_contacts import NoGuidance, StraightPolicy
 from odg.sim import movers as M
 from odg.sim.layout import DynamicObstacles, layout_from_cfg, parse_layout
 from odg.sim.world import World
@@ -141,34 +141,21 @@ def test_the_robot_cannot_push_a_mover_and_the_contact_is_named_and_kinded():
 # ------------------------------------------------------------------------------ a scripted episode
 
 
-class _StopAt:
+class _StopAt(StraightPolicy):
     """Scripted policy: straight ahead at full speed until the robot's true x reaches ``x``, then
     every sample is zero (the PD law commands v = w = 0): the robot stands on the crossing line."""
-
-    metres_per_unit = 0.31 / 4.0
 
     def __init__(self, world, x):
         self.world, self.x = world, x
 
-    def reset(self):
-        pass
-
-    def observe(self, rgb):
-        pass
-
     def act(self, gen, guide, steps):
-        pos = np.zeros((8, 8, 2))
-        if self.world.true_pose()[0] < self.x - 0.04:
-            pos[:, :, 0] = np.arange(1, 9) * self.metres_per_unit
-        return SimpleNamespace(positions_m=pos)
+        out = super().act(gen, guide, steps)
+        if self.world.true_pose()[0] >= self.x - 0.04:
+            out.positions_m[:] = 0.0
+        return out
 
 
-class _NoGuidance(CostGuidance):
-    active = False
-    guide_steps = 0
-
-    def cost(self, *a, **k):  # pragma: no cover - never called
-        raise AssertionError
+_NoGuidance = NoGuidance
 
 
 def _stand_on_crossing(seed=0):
