@@ -36,7 +36,7 @@ def register_resolvers() -> None:
 register_resolvers()
 
 # keys that do not change an episode's result (excluded from its hash)
-_NON_RESULT_KEYS = ("hydra", "logger", "resume", "plot", "video", "sweep_name")
+NON_RESULT_KEYS = ("hydra", "logger", "resume", "plot", "video", "sweep_name")
 # groups added after records existed, whose default option changes nothing: left out of the hash
 # when at that option, so adding the group does not invalidate finished episodes
 _NEUTRAL_DEFAULTS = {"replanner": "odg.planning.replan.NoReplanner"}
@@ -46,7 +46,7 @@ _NEUTRAL_EMPTY = ("memory", "local_planner")  # groups whose default option is e
 def config_hash(cfg: DictConfig) -> str:
     """Stable hash of everything that determines an episode's result."""
     node = OmegaConf.to_container(cfg, resolve=True)
-    for k in _NON_RESULT_KEYS:
+    for k in NON_RESULT_KEYS:
         node.pop(k, None)
     for k, target in _NEUTRAL_DEFAULTS.items():
         if k in node and (node[k] is None or (isinstance(node[k], dict) and node[k].get("_target_") == target

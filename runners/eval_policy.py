@@ -39,6 +39,7 @@ from odg.cli import user_errors  # noqa: E402
 from odg.control.pd import pd_control  # noqa: E402
 from odg.planning.global_planner import inflated_costmap, plan_path  # noqa: E402
 from odg.policy.checkpoint import load_nomad  # noqa: E402
+from odg.policy.datagen import sample_free_cell  # noqa: E402
 from odg.policy.expert_data import expert_command  # noqa: E402
 from odg.policy.preprocess import transform_frames  # noqa: E402
 from odg.policy.runtime import PolicyRunner  # noqa: E402
@@ -73,10 +74,8 @@ def check_gates(summary: dict) -> dict:
 def _free_start(layout, rng, min_clear=0.45):
     g = scene_grid(layout)
     clear = inflated_costmap(g, robot_radius=0.17).clearance_m
-    rows, cols = np.nonzero(clear >= min_clear)
-    i = int(rng.integers(len(rows)))
-    return np.array([g.origin_xy[0] + (cols[i] + 0.5) * g.resolution, g.origin_xy[1] + (rows[i] + 0.5) * g.resolution,
-                     rng.uniform(-math.pi, math.pi)]), g, clear
+    xy = sample_free_cell(clear >= min_clear, g.origin_xy, g.resolution, rng)
+    return np.array([xy[0], xy[1], rng.uniform(-math.pi, math.pi)]), g, clear
 
 
 def _new_state() -> dict:
@@ -120,11 +119,10 @@ def explore(runner: PolicyRunner, layout, start, steps: int, seed: int, robot: R
     return {**_summary(st, traj), "spread_m": float(np.mean(spreads))}
 
 
-def expert(layout, start, steps: int, seed: int, robot: RobotSpec) -> dict:
-    """The data driver from ``start``: planned paths between random free goals, chained."""
+def expert(layout, start, grid, clear: np.ndarray, steps: int, seed: int, robot: RobotSpec) -> dict:
+    """The data driver from ``start``: planned paths between random free goals (cells of
+    ``clear`` >= 0.3 m on the true-scene ``grid``), chained."""
     rng = np.random.default_rng(seed)
-    _, grid, clear = _free_start(layout, np.random.default_rng(seed))
-    rows, cols = np.nonzero(clear >= 0.3)
     st = _new_state()
     with World(layout) as world:
         world.spawn_robot(*start)
@@ -135,8 +133,7 @@ def expert(layout, start, steps: int, seed: int, robot: RobotSpec) -> dict:
             if path is None or np.linalg.norm(path[-1] - pose[:2]) < 0.2:
                 path = None
                 for _try in range(30):
-                    i = int(rng.integers(len(rows)))
-                    goal = grid.origin_xy + (np.array([cols[i], rows[i]]) + 0.5) * grid.resolution
+                    goal = sample_free_cell(clear >= 0.3, grid.origin_xy, grid.resolution, rng)
                     if np.linalg.norm(goal - pose[:2]) < 1.5:
                         continue
                     try:
@@ -232,10 +229,10 @@ def main(argv=None) -> int:
         for r in range(a.rooms):
             seed = a.seed + r
             layout = generate_office(seed, split="val")
-            start, _, _ = _free_start(layout, np.random.default_rng(seed))
+            start, grid, clear = _free_start(layout, np.random.default_rng(seed))
             e = explore(runner, layout, start, steps, seed, robot)
             b = random_waypoints(layout, start, steps, seed, robot)
-            x = expert(layout, start, steps, seed, robot)
+            x = expert(layout, start, grid, clear, steps, seed, robot)
             rows.append({"room": seed, "nomad": e, "random": b, "expert": x})
             print(f"[eval_policy] room {r + 1}/{a.rooms}: nomad {e['collisions']} coll, "
                   f"{e['contact_time_s']:.1f} s in contact, {e['distance_m']:.1f} m, spread {e['spread_m']:.2f} m"

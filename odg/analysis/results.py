@@ -17,6 +17,7 @@ from pathlib import Path
 import pandas as pd
 
 from odg.analysis.archive import collect_records  # lives there; also importable from here
+from odg.config import NON_RESULT_KEYS
 
 #: Method keys in the paper's row order (Tables 1 and 2).
 METHOD_ORDER: tuple[str, ...] = ("nomad", "navidiffusor", "mppi", "odg_noca", "odg_full", "odg_full_guidance_only",
@@ -87,8 +88,7 @@ def env_seed_of(record: dict):
 
 #: config keys that define the *method* (or do not change the episode): everything else in an
 #: episode's config is its condition, which paired comparisons must hold equal
-_METHOD_KEYS = ("method", "guidance", "selector", "replanner", "execution", "memory", "local_planner", "hydra", "logger",
-               "resume", "plot", "video", "sweep_name")
+_METHOD_KEYS = ("method", "guidance", "selector", "replanner", "execution", "memory", "local_planner") + NON_RESULT_KEYS
 
 
 def condition_of(record: dict) -> str:

@@ -43,7 +43,6 @@ planner's own, seeded by the episode seed in :meth:`reset` and swapped in under
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -51,6 +50,7 @@ import torch
 
 from odg.mapping.bev import BEVGrid
 from odg.mapping.bev_costmap import bev_costmap
+from odg.planning.waypoints import body_xy
 
 
 @dataclass
@@ -226,9 +226,7 @@ class MPPIPlanner:
         """The command toward ``active`` (world xy) from odometry ``pose`` (x, y, yaw) on the
         body-frame ``bev``; ``d_hat`` (the body-frame direction to ``active``) is implied by them."""
         self._dt = float(dt)
-        c, s = math.cos(pose[2]), math.sin(pose[2])
-        rel = np.asarray(active, dtype=np.float64)[:2] - np.asarray(pose[:2], dtype=np.float64)
-        self._goal = torch.tensor([c * rel[0] + s * rel[1], -s * rel[0] + c * rel[1]], dtype=self.dtype)
+        self._goal = torch.tensor(body_xy(pose, np.asarray(active, dtype=np.float64)[:2]), dtype=self.dtype)
         if bev is None:
             self._map = None
         else:

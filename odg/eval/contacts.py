@@ -16,8 +16,9 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from odg.sim.movers import KIND as MOVING_KIND  # counted only in episodes that have movers
+
 KINDS = ("wall", "furniture", "post_map_obstacle")
-MOVING_KIND = "moving_obstacle"  # odg/sim/movers.py; counted only in episodes that have movers
 IMPACT_PENETRATION_M = 0.005
 IMPACT_FORCE_N = 20.0
 IMPACT_PUSH_M = 0.02

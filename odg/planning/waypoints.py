@@ -12,6 +12,8 @@ its arc length. The final breakpoint (the goal) stays active for good.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -24,6 +26,13 @@ def body_direction(pose, target_xy) -> np.ndarray:
     b = np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
     n = float(np.hypot(*b))
     return b / n if n > 1e-12 else np.array([1.0, 0.0])
+
+
+def body_xy(pose, xy) -> np.ndarray:
+    """World points ``xy`` (..., 2) in the body frame of ``pose = (x, y, yaw)`` (x forward, y left)."""
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    d = np.asarray(xy, dtype=np.float64) - np.asarray(pose[:2], dtype=np.float64)
+    return np.stack([c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1]], axis=-1)
 
 
 class ActiveWaypointTracker:

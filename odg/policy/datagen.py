@@ -37,10 +37,43 @@ def resize_frame(rgb: np.ndarray) -> np.ndarray:
     return (resize_unit(x)[0].permute(1, 2, 0).numpy() * 255.0 + 0.5).astype(np.uint8)
 
 
-def _sample_free(clear: np.ndarray, origin, res: float, rng: np.random.Generator, min_clear: float):
-    rows, cols = np.nonzero(clear >= min_clear)
+def sample_free_cell(mask: np.ndarray, origin, res: float, rng: np.random.Generator) -> np.ndarray | None:
+    """World xy of the centre of a cell drawn uniformly from ``mask`` (None if it has none)."""
+    rows, cols = np.nonzero(mask)
+    if not len(rows):
+        return None
     i = int(rng.integers(len(rows)))
     return np.array([origin[0] + (cols[i] + 0.5) * res, origin[1] + (rows[i] + 0.5) * res])
+
+
+def cell_of(xy, origin, res: float) -> tuple[int, int]:
+    """(row, col) of world ``xy`` on a raster with corner ``origin`` and cell size ``res``."""
+    return int((xy[1] - origin[1]) / res), int((xy[0] - origin[0]) / res)
+
+
+def clearance_at(clear: np.ndarray, xy, origin, res: float) -> float:
+    """The clearance raster's value at world ``xy`` (0 off the raster)."""
+    r, c = cell_of(xy, origin, res)
+    if not (0 <= r < clear.shape[0] and 0 <= c < clear.shape[1]):
+        return 0.0
+    return float(clear[r, c])
+
+
+def integrate_unicycle(pose: np.ndarray, v: float, w: float, dt: float, substeps: int) -> np.ndarray:
+    """Unicycle pose (x, y, yaw) after ``dt`` s of (v, w), in ``substeps`` Euler steps."""
+    p = pose.copy()
+    for _ in range(substeps):
+        p[0] += v * math.cos(p[2]) * dt / substeps
+        p[1] += v * math.sin(p[2]) * dt / substeps
+        p[2] = (p[2] + w * dt / substeps + math.pi) % (2 * math.pi) - math.pi
+    return p
+
+
+def _sample_free(clear: np.ndarray, origin, res: float, rng: np.random.Generator, min_clear: float):
+    xy = sample_free_cell(clear >= min_clear, origin, res, rng)
+    if xy is None:
+        raise ValueError(f"no cell with clearance >= {min_clear} m")
+    return xy
 
 
 def record_room(seed: int, cfg: DataGenConfig = DataGenConfig(), split: str = "train") -> dict[str, np.ndarray]:
@@ -94,13 +127,9 @@ def record_room(seed: int, cfg: DataGenConfig = DataGenConfig(), split: str = "t
                 ou = 0.7 * ou + noise_sigma * rng.normal()
                 w = float(np.clip(gain * err + ou, -robot.max_w, robot.max_w))
                 v = speed * max(0.0, math.cos(err)) ** 2 if abs(err) < math.pi / 2 else 0.0
-                for _ in range(5):  # integrate the unicycle in 5 sub-steps
-                    pose[0] += v * math.cos(pose[2]) * dt / 5
-                    pose[1] += v * math.sin(pose[2]) * dt / 5
-                    pose[2] = (pose[2] + w * dt / 5 + math.pi) % (2 * math.pi) - math.pi
-                r, c = int((pose[1] - origin[1]) / res), int((pose[0] - origin[0]) / res)
-                if not (0 <= r < clear.shape[0] and 0 <= c < clear.shape[1]) or clear[r, c] < robot.radius + 0.02:
-                    break  # would touch something: end this trajectory here
+                pose = integrate_unicycle(pose, v, w, dt, 5)
+                if clearance_at(clear, pose, origin, res) < robot.radius + 0.02:
+                    break  # would touch something (or leave the room): end this trajectory here
     return {
         "frames": np.stack(frames) if frames else np.zeros((0, 96, 96, 3), np.uint8),
         "poses": np.asarray(poses, dtype=np.float32).reshape(-1, 3),

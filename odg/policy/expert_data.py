@@ -31,7 +31,8 @@ import numpy as np
 from odg.control.pd import pd_control
 from odg.errors import OdgError
 from odg.planning.global_planner import inflated_costmap, plan_path
-from odg.policy.datagen import resize_frame
+from odg.planning.waypoints import body_xy
+from odg.policy.datagen import cell_of, clearance_at, integrate_unicycle as integrate, resize_frame, sample_free_cell
 from odg.sim.groundtruth import scene_grid
 from odg.sim.layout import Layout, Obstacle
 from odg.sim.procgen import generate_office
@@ -58,25 +59,6 @@ class ExpertDataConfig:
     substeps: int = 5
 
 
-def _cell(xy, origin, res):
-    return int((xy[1] - origin[1]) / res), int((xy[0] - origin[0]) / res)
-
-
-def _clear_at(clear: np.ndarray, xy, origin, res) -> float:
-    r, c = _cell(xy, origin, res)
-    if not (0 <= r < clear.shape[0] and 0 <= c < clear.shape[1]):
-        return 0.0
-    return float(clear[r, c])
-
-
-def _sample_cell(mask: np.ndarray, origin, res, rng) -> np.ndarray | None:
-    rows, cols = np.nonzero(mask)
-    if not len(rows):
-        return None
-    i = int(rng.integers(len(rows)))
-    return np.array([origin[0] + (cols[i] + 0.5) * res, origin[1] + (rows[i] + 0.5) * res])
-
-
 def _plan(grid, a, b):
     try:
         return plan_path(grid, a, b, robot_radius=0.17).points
@@ -92,9 +74,7 @@ def expert_command(pose: np.ndarray, path: np.ndarray, lookahead: float, speed: 
     i = int(np.argmin(d))
     s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path[i:], axis=0), axis=1))])
     target = path[min(i + int(np.searchsorted(s, lookahead)), len(path) - 1)]
-    c, sn = math.cos(pose[2]), math.sin(pose[2])
-    dx, dy = target[0] - pose[0], target[1] - pose[1]
-    bx, by = c * dx + sn * dy, -sn * dx + c * dy
+    bx, by = body_xy(pose, target)
     if np.hypot(bx, by) < 0.05:  # at the goal
         return 0.0, 0.0
     if bx <= 0.05:  # behind or beside: turn on the spot toward it
@@ -103,27 +83,15 @@ def expert_command(pose: np.ndarray, path: np.ndarray, lookahead: float, speed: 
     return min(v, speed), w
 
 
-def integrate(pose: np.ndarray, v: float, w: float, dt: float, substeps: int) -> np.ndarray:
-    """Unicycle pose after ``dt`` s of (v, w), in ``substeps`` Euler steps."""
-    p = pose.copy()
-    for _ in range(substeps):
-        p[0] += v * math.cos(p[2]) * dt / substeps
-        p[1] += v * math.sin(p[2]) * dt / substeps
-        p[2] = (p[2] + w * dt / substeps + math.pi) % (2 * math.pi) - math.pi
-    return p
-
-
 def expert_rollout(pose: np.ndarray, path: np.ndarray, lookahead: float, speed: float, robot: RobotSpec,
                    dt: float, horizon: int, substeps: int) -> np.ndarray:
     """The label: the expert's noise-free next ``horizon`` positions, metres, robot frame at ``pose``."""
     p = pose.copy()
     out = np.empty((horizon, 2))
-    c, s = math.cos(pose[2]), math.sin(pose[2])
     for k in range(horizon):
         p = integrate(p, *expert_command(p, path, lookahead, speed, robot, dt), dt, substeps)
-        dx, dy = p[0] - pose[0], p[1] - pose[1]
-        out[k] = (c * dx + s * dy, -s * dx + c * dy)
-    return out
+        out[k] = p[:2]
+    return body_xy(pose, out)
 
 
 def add_clutter(layout: Layout, rng: np.random.Generator, cfg: ExpertDataConfig) -> tuple[Layout, list]:
@@ -137,8 +105,8 @@ def add_clutter(layout: Layout, rng: np.random.Generator, cfg: ExpertDataConfig)
     W, D = layout.room.size
     for _ in range(int(rng.integers(cfg.clutter[0], cfg.clutter[1] + 1))):
         for _try in range(20):
-            a = _sample_cell(clear >= cfg.clearance, origin, res, rng)
-            b = _sample_cell(clear >= cfg.clearance, origin, res, rng)
+            a = sample_free_cell(clear >= cfg.clearance, origin, res, rng)
+            b = sample_free_cell(clear >= cfg.clearance, origin, res, rng)
             if a is None or b is None or np.linalg.norm(a - b) < 2.5:
                 continue
             route = _plan(grid, a, b)
@@ -177,11 +145,11 @@ def add_clutter(layout: Layout, rng: np.random.Generator, cfg: ExpertDataConfig)
 def _near_start(clear: np.ndarray, origin, res, rng, cfg: ExpertDataConfig) -> np.ndarray | None:
     """A pose close to an obstacle, heading within ±45° of the direction to it."""
     lo, hi = cfg.near_clearance
-    xy = _sample_cell((clear >= lo) & (clear <= hi), origin, res, rng)
+    xy = sample_free_cell((clear >= lo) & (clear <= hi), origin, res, rng)
     if xy is None:
         return None
     gy, gx = np.gradient(clear)
-    r, c = _cell(xy, origin, res)
+    r, c = cell_of(xy, origin, res)
     to_obstacle = math.atan2(-gy[r, c], -gx[r, c])  # clearance falls toward the nearest obstacle
     return np.array([xy[0], xy[1], to_obstacle + rng.uniform(-math.pi / 4, math.pi / 4)])
 
@@ -211,13 +179,13 @@ def record_room_expert(seed: int, cfg: ExpertDataConfig = ExpertDataConfig(), sp
             if start is None and rng.random() < cfg.near_start_frac:
                 start = _near_start(clear, origin, res, rng, cfg)
             if start is None:
-                xy = _sample_cell(clear >= cfg.clearance, origin, res, rng)
+                xy = sample_free_cell(clear >= cfg.clearance, origin, res, rng)
                 start = np.array([xy[0], xy[1], rng.uniform(-math.pi, math.pi)])
             goals = [pairs[k][1]] if k < len(pairs) else []
             for _ in range(60):
                 if len(goals) >= cfg.goals_per_start:
                     break
-                g = _sample_cell(clear >= cfg.clearance, origin, res, rng)
+                g = sample_free_cell(clear >= cfg.clearance, origin, res, rng)
                 if g is not None and np.linalg.norm(g - start[:2]) >= cfg.min_goal_dist:
                     goals.append(g)
             for goal in goals:
@@ -243,7 +211,7 @@ def record_room_expert(seed: int, cfg: ExpertDataConfig = ExpertDataConfig(), sp
                     v = float(np.clip(v * (1 + (cfg.noise_v_frac * rng.normal() if sigma else 0.0)), 0.0, robot.max_v))
                     w = float(np.clip(w + ou, -robot.max_w, robot.max_w))
                     nxt = integrate(pose, v, w, dt, cfg.substeps)
-                    if _clear_at(clear, nxt[:2], origin, res) < robot.radius + 0.005:
+                    if clearance_at(clear, nxt[:2], origin, res) < robot.radius + 0.005:
                         break  # the noisy robot would touch something: this trajectory ends here
                     pose = nxt
     n = len(frames)
