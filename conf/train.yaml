@@ -5,12 +5,17 @@
 #   arch: EfficientNet width/depth 0.35 (same module tree; DESIGN §5 measured ~1 s/step at batch 32)
 #   steps/lr: NoMaD trains far longer at lr 1e-4; our short runs use lr 3e-4 (see README).
 #   recipe: fast = plain swish + channels-last (same loss, benchmarks/bench_train.py); eager = v1's.
-# v2 (this file): DART expert data (runners/make_dataset.py --recipe expert), exported as
-# nomad_sim_v2 until it passes runners/eval_policy.py's gates; v1 was trained with
-#   dataset=data/sim_dataset.npz recipe=eager steps=4000 export=odg/assets/nomad_sim.pth
+# v3 (this file): v2's DART expert data (runners/make_dataset.py --recipe expert) with samples from
+# each trajectory's first frame (pad_start: the shared start view of the 3 routes per start, the only
+# place the data's multimodality reaches a label), warm-started from v2's weights; exported as
+# nomad_sim_v3 until it passes runners/eval_policy.py's gates. Earlier checkpoints:
+#   v2: pad_start=false init_from='' steps=3500 out_dir=checkpoints/train_v2 export=odg/assets/nomad_sim_v2.pth
+#   v1: dataset=data/sim_dataset.npz recipe=eager pad_start=false init_from='' steps=4000 export=odg/assets/nomad_sim.pth
 dataset: data/sim_dataset_v2.npz
-out_dir: checkpoints/train_v2
-export: odg/assets/nomad_sim_v2.pth
+out_dir: checkpoints/train_v3
+export: odg/assets/nomad_sim_v3.pth
+pad_start: true
+init_from: checkpoints/train_v2/train_state.pt
 recipe: fast
 arch: {width_coefficient: 0.35, depth_coefficient: 0.35}
 steps: 6000

@@ -88,6 +88,13 @@ RULES: list[tuple[str, str, str]] = [
     ("selector.unknown_weight_deg", "float >= 0", "deg"),
     ("selector.shorter_ranges", "float[] > 0", "m"),  # graded: near ranges retried, each < near_range
     ("selector.side_switch_deg", "float >= 0", "deg"),  # graded: hysteresis between the sides of d̂
+    ("selector.probe", "float > 0", "m"),  # geodesic: where each heading's distance-to-waypoint is read
+    ("selector.w_phi_m_per_rad", "float >= 0", "m/rad"),  # geodesic: cost of deviating from d̂
+    ("selector.switch_margin_m", "float >= 0", "m"),  # geodesic: hysteresis for last frame's heading
+    ("selector.unknown_factor", "float > 0", ""),  # geodesic: crossing cost of an unknown cell (free: 1)
+    ("selector.obstacle_factor", "float > 0", ""),  # geodesic: crossing cost of an obstacle cell
+    ("selector.inflation_factor", "float >= 0", ""),  # geodesic: Nav2-style inflation of crossing costs
+    ("selector.clearance_decay", "float > 0", "1/m"),  # geodesic: decay of the inflation with distance
     # ---------------------------------------------------------------- execution (conf/execution)
     ("execution.sample", "one of first, aligned", ""),
     ("execution.heading", "one of sample, selected", ""),
@@ -157,6 +164,7 @@ RULES: list[tuple[str, str, str]] = [
     ("mapper.bev.z_min", "float", "m"),
     ("mapper.bev.z_max", "float > 0", "m"),
     ("mapper.bev.margin", "float >= 0", "m"),
+    ("mapper.bev.extent", "float[] > 0", "m"),  # (forward, half width, back) of the BEV window
     # ---------------------------------------------------------------- planner, segmenter
     ("planner.robot_radius", "float > 0", "m"),
     ("planner.inflation_radius", "float >= 0", "m"),

@@ -28,6 +28,7 @@ METHODS = {
     "odg_full_guidance_only": (DIRECTION, TRAV, ("first", "sample")),  # the earlier reading of §3.3.2
     "odg_replan": (DIRECTION, TRAV, ("aligned", "selected")),  # odg_full + replanning (beyond the paper)
     "odg_plus": (DIRECTION, "odg.selection.graded.GradedTraversabilitySelector", ("aligned", "selected")),
+    "odg_plus_geo": (DIRECTION, "odg.selection.geodesic.GeodesicSelector", ("aligned", "selected")),
     "mppi": ("odg.guidance.base.NoGuidance", PASS, ("first", "sample")),  # + local_planner=mppi: no policy
 }
 

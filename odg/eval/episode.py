@@ -30,7 +30,7 @@ from odg.mapping.overhead import overhead_occupancy
 from odg.planning.global_planner import inflated_costmap, plan_path, shortest_path_length
 from odg.planning.replan import NoReplanner, ReplanEvent
 from odg.planning.segment import Segmentation, segment_path
-from odg.planning.waypoints import ActiveWaypointTracker, body_direction
+from odg.planning.waypoints import ActiveWaypointTracker, body_direction, body_xy
 from odg.policy.runtime import PolicyRunner
 from odg.eval.capture import StepObservation
 from odg.eval.contacts import ContactEvent, ContactLog
@@ -271,6 +271,7 @@ def run_episode(
     replanner.reset(scene.grid, scene.segmentation, goal, scene.planner, scene.segmenter)
     replanning = bool(getattr(replanner, "active", True))  # NoReplanner: not called at all
     needs_bev = getattr(selector, "needs_bev", True)  # a pass-through selector needs no BEV
+    uses_waypoint = getattr(selector, "uses_waypoint", False)  # odg/selection/geodesic.py
     make_bev = needs_bev or local_planner is not None or (replanning and getattr(replanner, "needs_bev", True))
     guided = guidance.active
 
@@ -293,7 +294,12 @@ def run_episode(
                        robot_radius=robot.radius) if make_bev else None  # BEV traversability map
             if memory is not None and grid is not None:  # + past frames by odometry (beyond the paper)
                 grid = memory.update(grid, pose, (steps - 1) * dt, robot.radius)
-            sel = selector.select(grid, d_hat) if needs_bev else None  # d̂_trav (Eq. 7)
+            if not needs_bev:
+                sel = None
+            elif uses_waypoint:  # a selector that scores headings by the distance to the waypoint
+                sel = selector.select(grid, d_hat, waypoint=body_xy(pose, active))
+            else:
+                sel = selector.select(grid, d_hat)  # d̂_trav (Eq. 7)
         direction = d_hat if sel is None else sel.direction
         fallback = bool(sel is not None and sel.fallback)
         fallbacks += int(fallback)

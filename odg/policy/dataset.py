@@ -9,6 +9,12 @@ another trajectory whose action loss is masked out (distance label = ``max_dist`
 With ``labels`` (expert data, :mod:`odg.policy.expert_data`) the T positions are the stored
 expert rollout of each step (metres, robot frame: DART's label) instead of the positions the
 recorded, possibly perturbed, robot went on to reach.
+
+With ``pad_start`` the first C steps of a trajectory are samples too, their context padded with
+the first frame, as the deployment runtime fills its context (:mod:`odg.policy.runtime`). Only
+these samples see the shared start view of the several routes (goals) driven from one start, so
+only they carry the data's multimodality into a label; NoMaD's ``ViNT_Dataset`` starts after the
+context, as ``pad_start=False`` (v1, v2) does.
 """
 
 from __future__ import annotations
@@ -29,6 +35,7 @@ class SampleSpec:
     max_dist: int = 20
     negative_prob: float = 0.1
     metres_per_unit: float = 0.31 / 4.0  # max_v / rate, as NoMaD's deployment
+    pad_start: bool = False  # samples at t < C with the first frame repeated as context
 
 
 class TrajectoryDataset:
@@ -47,7 +54,7 @@ class TrajectoryDataset:
         self.starts, self.ends = starts[keep], ends[keep]
         idx, owner = [], []
         for k, (s, e) in enumerate(zip(self.starts, self.ends)):
-            t = np.arange(s + spec.context_size, e - spec.horizon)
+            t = np.arange(s if spec.pad_start else s + spec.context_size, e - spec.horizon)
             idx.append(t)
             owner.append(np.full(len(t), k))
         self.index = np.concatenate(idx) if idx else np.zeros(0, int)
@@ -73,7 +80,7 @@ class TrajectoryDataset:
         sp = self.spec
         t = self.index[rows]
         k = self.owner[rows]
-        ctx = t[:, None] + np.arange(-sp.context_size, 1)[None]
+        ctx = np.maximum(t[:, None] + np.arange(-sp.context_size, 1)[None], self.starts[k][:, None])
         obs = self.frames[ctx]  # (B, C+1, 96, 96, 3)
         end = self.ends[k] - 1
         dist = np.minimum(rng.integers(0, sp.max_dist + 1, len(t)), end - t)

@@ -54,6 +54,8 @@ class TrainConfig:
     threads: int = 2
     max_v: float = 0.31
     rate_hz: float = 4.0
+    pad_start: bool = False  # SampleSpec.pad_start: samples from a trajectory's first frame
+    init_from: str = ""  # a train_state.pt whose model and EMA weights start a fresh run (warm start)
     recipe: str = "fast"  # fast | eager (the v1 checkpoint's: plain eager, NCHW, memory-efficient swish)
 
 
@@ -125,7 +127,7 @@ def train(cfg: TrainConfig, log=print) -> dict:
     data = np.load(cfg.dataset)
     frames, poses, tids = data["frames"], data["poses"], data["traj_ids"]
     labels = data["labels"] if "labels" in data.files else None  # expert (DART) labels
-    spec = SampleSpec(metres_per_unit=cfg.max_v / cfg.rate_hz)
+    spec = SampleSpec(metres_per_unit=cfg.max_v / cfg.rate_hz, pad_start=cfg.pad_start)
     tr_ids, va_ids = _split(tids, cfg.val_fraction, cfg.seed)
     train_ds = TrajectoryDataset(frames, poses, tids, spec, trajectories=tr_ids, labels=labels)
     val_ds = TrajectoryDataset(frames, poses, tids, spec, trajectories=va_ids, labels=labels) if len(va_ids) else None
@@ -155,6 +157,12 @@ def train(cfg: TrainConfig, log=print) -> dict:
             torch.set_rng_state(st["torch_global_rng"])
         step = int(st["step"])
         log(f"[train] resumed from {state_path} at step {step}")
+    elif cfg.init_from:
+        # warm start: weights only; optimiser, schedule, step and RNG start afresh
+        st = torch.load(cfg.init_from, map_location="cpu", weights_only=False)
+        model.load_state_dict(st["model"])
+        ema.load_state_dict(st["ema"])
+        log(f"[train] weights (model + EMA) from {cfg.init_from}, trained {int(st['step'])} steps there")
 
     curve_path = out / "curve.csv"
     new_curve = not curve_path.exists() or step == 0
