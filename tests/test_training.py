@@ -228,3 +228,44 @@ def test_training_rooms_are_not_evaluation_rooms():
         assert generate_office(s, split="eval").room.size != L.room.size or \
             generate_office(s, split="eval").furniture != L.furniture
     assert len(set(SEED_OFFSETS.values())) == len(SEED_OFFSETS)
+
+
+def test_pad_start_samples_the_shared_start_view(tiny_dataset):
+    """pad_start: the first C steps of a trajectory are samples too, their context the first frame
+    repeated (as the deployment runtime fills its context); the other samples are unchanged."""
+    _, d = tiny_dataset
+    plain = TrajectoryDataset(d["frames"], d["poses"], d["traj_ids"], SampleSpec())
+    padded = TrajectoryDataset(d["frames"], d["poses"], d["traj_ids"], SampleSpec(pad_start=True))
+    starts = traj_starts(d["traj_ids"])
+    assert len(padded) == len(plain) + 3 * len(starts)
+    assert set(starts) <= set(padded.index) and not set(starts) & set(plain.index)
+    rows = np.flatnonzero(np.isin(padded.index, np.concatenate([starts + k for k in range(5)])))
+    b = padded.batch(rows, np.random.default_rng(0))
+    t = padded.index[rows]
+    first = starts[np.searchsorted(starts, t, side="right") - 1]
+    for i, (ti, si) in enumerate(zip(t, first)):
+        want = np.maximum(np.arange(ti - 3, ti + 1), si)  # frames before the start read the start
+        assert torch.equal(b["obs"][i], torch.from_numpy(d["frames"][want]))
+    common = np.flatnonzero(np.isin(padded.index, plain.index))
+    np.testing.assert_array_equal(padded.actions(padded.index[common]), plain.actions(plain.index))
+
+
+def test_init_from_warm_starts_weights_only(tiny_dataset, tmp_path):
+    """init_from: a fresh run starts from another run's model and EMA weights (step, optimiser and
+    schedule afresh); without it the same seed starts from the random initialisation."""
+    path, _ = tiny_dataset
+    base = dict(dataset=str(path), arch=ARCH, batch_size=4, save_every=100, val_every=100, warmup_steps=1,
+                threads=1, lr=1e-3)
+    train(TrainConfig(out_dir=str(tmp_path / "a"), export=str(tmp_path / "a.pth"), steps=3, **base), **QUIET)
+    src = _state(tmp_path / "a")
+    warm = TrainConfig(out_dir=str(tmp_path / "b"), export=str(tmp_path / "b.pth"), steps=1,
+                       init_from=str(tmp_path / "a" / "train_state.pt"), **base)
+    cold = TrainConfig(out_dir=str(tmp_path / "c"), export=str(tmp_path / "c.pth"), steps=1, **base)
+    for c in (warm, cold):
+        c.lr = 1e-12  # one step that leaves the weights where they started
+        train(c, **QUIET)
+    w, k = _state(tmp_path / "b"), _state(tmp_path / "c")
+    assert w["step"] == 1 and w["sched"]["last_epoch"] == 1  # counted from 0 again
+    name = next(n for n in src["model"] if n.endswith("weight") and src["model"][n].dim() > 1)
+    assert torch.allclose(w["model"][name], src["model"][name], atol=1e-6)
+    assert not torch.allclose(k["model"][name], src["model"][name], atol=1e-3)
