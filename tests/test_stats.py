@@ -290,3 +290,9 @@ def test_methods_differing_in_every_method_group_still_pair():
     assert condition_of({"config": a}) == condition_of({"config": b})
     c = dict(b, episode={"rate_hz": 2.0})  # a different episode rule is a different condition
     assert condition_of({"config": c}) != condition_of({"config": a})
+    # the onboard BEV is the method's (odg_plus_geo centres its window); the overhead map is not
+    a2 = dict(a, mapper={"overhead": {"resolution": 0.05}, "bev": {"extent": [3.0, 3.0, 0.5]}})
+    b2 = dict(b, mapper={"overhead": {"resolution": 0.05}, "bev": {"extent": [3.0, 3.0, 3.0]}})
+    assert condition_of({"config": a2}) == condition_of({"config": b2})
+    b3 = dict(b2, mapper={"overhead": {"resolution": 0.1}, "bev": {"extent": [3.0, 3.0, 3.0]}})
+    assert condition_of({"config": b3}) != condition_of({"config": a2})

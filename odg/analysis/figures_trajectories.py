@@ -35,6 +35,7 @@ METHOD_COLORS: dict[str, str] = {
     "odg_replan": "#1a237e",  # navy: the full method's extension
     "odg_full_guidance_only": "#ff9896",  # light red: the full method's earlier reading
     "odg_plus": "#e6ab02",  # gold: beyond the paper
+    "odg_plus_geo": "#66a61e",  # green: odg_plus with the geodesic selector
 }
 _EXTRA_COLORS = ("#9467bd", "#8c564b", "#17becf", "#bcbd22", "#7f7f7f")
 OBSTACLE_COLOR = "#6a3d9a"  # purple: distinct from the method colours and the grid greys

@@ -21,7 +21,7 @@ from odg.config import NON_RESULT_KEYS
 
 #: Method keys in the paper's row order (Tables 1 and 2).
 METHOD_ORDER: tuple[str, ...] = ("nomad", "navidiffusor", "mppi", "odg_noca", "odg_full", "odg_full_guidance_only",
-                                 "odg_replan", "odg_plus")
+                                 "odg_replan", "odg_plus", "odg_plus_geo")
 #: Paper row names (LaTeX) of the known methods.
 METHOD_LATEX: dict[str, str] = {
     "nomad": "NoMaD (exploration)",
@@ -32,6 +32,7 @@ METHOD_LATEX: dict[str, str] = {
     "odg_full_guidance_only": r"ODG-NoMaD (full), $\hat{d}_{trav}$ to guidance only",
     "odg_replan": "ODG-NoMaD + replanning",
     "odg_plus": "ODG-NoMaD plus (memory, graded rule, replanning)",
+    "odg_plus_geo": "ODG-NoMaD plus, geodesic selector",
 }
 #: Plain-text row names (Markdown, plots).
 METHOD_TEXT: dict[str, str] = {k: v.replace(r"\ ", " ").replace(r"$\hat{d}_{trav}$", "d̂_trav")
@@ -93,12 +94,15 @@ _METHOD_KEYS = ("method", "guidance", "selector", "replanner", "execution", "mem
 
 def condition_of(record: dict) -> str:
     """Hash of an episode's config without the method-defining keys (env, path, seed, episode
-    rules, odometry noise, policy, ...): two methods' episodes pair iff their conditions match."""
+    rules, odometry noise, policy, ...): two methods' episodes pair iff their conditions match.
+    The onboard BEV (``mapper.bev``) counts as the method's; the overhead mapping does not."""
     import hashlib
     import json
 
     cfg = record.get("config") if isinstance(record.get("config"), dict) else {}
     node = {k: v for k, v in cfg.items() if k not in _METHOD_KEYS}
+    if isinstance(node.get("mapper"), dict):  # the onboard BEV is the method's local perception
+        node["mapper"] = {k: v for k, v in node["mapper"].items() if k != "bev"}  # (odg_plus_geo's window)
     return hashlib.sha256(json.dumps(node, sort_keys=True, default=str).encode()).hexdigest()[:12]
 
 
