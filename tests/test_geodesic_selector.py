@@ -106,3 +106,40 @@ def test_without_a_waypoint_it_is_eq7_on_the_wider_fan():
     geo = GeodesicSelector().select(b, [1.0, 0.0])
     eq7 = TraversabilitySelector(num_headings=73, fan_deg=180, near_range=0.6).select(b, [1.0, 0.0])
     assert geo.phi_deg == eq7.phi_deg and geo.fallback == eq7.fallback
+
+
+def test_the_episode_loop_passes_the_active_waypoint_and_the_robot_goes_round_a_box():
+    """run_episode hands a selector with ``uses_waypoint`` the body-frame active waypoint (its
+    direction is d̂), and with odg_plus_geo's parts (memory, centred BEV window, d̂_trav to the
+    controller, turning on the spot) a straight-driving scripted policy goes round a post-map box
+    on its path instead of into it."""
+    from functools import partial
+
+    from test_contacts import NoGuidance, StraightPolicy, _layout
+
+    from odg.mapping.bev import traversability_bev
+    from odg.mapping.obstacle_memory import ObstacleMemory
+
+    from odg.control.execution import Execution
+    from odg.eval.episode import EpisodeSettings, prepare_scene, run_episode
+
+    calls = []
+
+    class Spy(GeodesicSelector):
+        def select(self, bev, d_hat, waypoint=None):
+            calls.append((np.asarray(d_hat, float), None if waypoint is None else np.asarray(waypoint, float)))
+            return super().select(bev, d_hat, waypoint=waypoint)
+
+    box = {"kind": "box", "center": [2.0, 1.0], "size": [0.3, 0.3], "height": 0.5}
+    scene = prepare_scene(_layout([box]), 1)
+    try:
+        res = run_episode(scene, StraightPolicy(), NoGuidance(), Spy(rail_offset=0.08), EpisodeSettings(), seed=0,
+                          execution=Execution(sample="aligned", heading="selected", turn_in_place_deg=45.0),
+                          bev=partial(traversability_bev, extent=(3.0, 3.0, 3.0)), memory=ObstacleMemory())
+    finally:
+        scene.world.close()
+    assert len(calls) == res.steps and all(w is not None for _, w in calls)
+    for d, w in calls:
+        np.testing.assert_allclose(w / np.linalg.norm(w), d, atol=1e-9)
+    assert res.metrics.success and not res.metrics.collided
+    assert np.abs(res.trajectory[:, 1] - 1.0).max() > 0.3  # it left the straight line round the box
