@@ -61,7 +61,7 @@ def main(argv=None) -> int:
             t0 = time.perf_counter()
             for b, wp in data:
                 d = wp / np.linalg.norm(wp)
-                sel.select(b, d, waypoint=wp) if name == "geodesic" else sel.select(b, d)
+                sel.select(b, d, waypoint=wp) if getattr(sel, "uses_waypoint", False) else sel.select(b, d)
             ms[name].append((time.perf_counter() - t0) * 1e3 / len(data))
     med = {k: float(np.median(v)) for k, v in ms.items()}
     for k, v in med.items():

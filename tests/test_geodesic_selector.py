@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from odg.mapping.bev import FREE, OBSTACLE, BEVGrid
+from odg.planning.waypoints import body_xy
 from odg.selection.geodesic import GeodesicSelector
 from odg.selection.traversability import TraversabilitySelector
 
@@ -27,12 +28,6 @@ def world_bev(obstacles, pose) -> BEVGrid:
         dy = np.maximum(np.maximum(y0 - wy, wy - y1), 0)
         b.states[np.hypot(dx, dy) <= 0.22] = OBSTACLE
     return b
-
-
-def body(pose, xy):
-    c, s = math.cos(pose[2]), math.sin(pose[2])
-    d = np.asarray(xy, float) - pose[:2]
-    return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
 
 
 def world_heading(pose, direction) -> float:
@@ -79,7 +74,7 @@ def test_choice_does_not_depend_on_the_robot_turning_on_the_spot():
     for yaw in np.radians([0, 40, 100, 170, -120, -60]):
         pose = np.array([0.0, 0.0, yaw])
         sel = GeodesicSelector(switch_margin_m=0.0)
-        w = body(pose, goal)
+        w = body_xy(pose, goal)
         s = sel.select(world_bev([wall], pose), w / np.linalg.norm(w), waypoint=w)
         headings.append(world_heading(pose, s.direction))
     assert max(headings) - min(headings) <= 10.0 + 1e-6  # two 5° candidates at most (rasterisation)

@@ -88,8 +88,23 @@ def env_seed_of(record: dict):
 
 
 #: config keys that define the *method* (or do not change the episode): everything else in an
-#: episode's config is its condition, which paired comparisons must hold equal
-_METHOD_KEYS = ("method", "guidance", "selector", "replanner", "execution", "memory", "local_planner") + NON_RESULT_KEYS
+#: episode's config is its condition, which paired comparisons must hold equal. A dotted key is a
+#: sub-node: the onboard BEV (``mapper.bev``) is the method's local perception (odg_plus_geo
+#: centres its window), the overhead mapping beside it is the condition's.
+_METHOD_KEYS = ("method", "guidance", "selector", "replanner", "execution", "memory", "local_planner",
+                "mapper.bev") + NON_RESULT_KEYS
+
+
+def _without(node: dict, keys) -> dict:
+    """``node`` without ``keys`` (dotted: a nested key), copying only the dicts it changes."""
+    out = dict(node)
+    for key in keys:
+        head, _, rest = key.partition(".")
+        if rest and isinstance(out.get(head), dict):
+            out[head] = _without(out[head], [rest])
+        elif not rest:
+            out.pop(head, None)
+    return out
 
 
 def condition_of(record: dict) -> str:
@@ -100,9 +115,7 @@ def condition_of(record: dict) -> str:
     import json
 
     cfg = record.get("config") if isinstance(record.get("config"), dict) else {}
-    node = {k: v for k, v in cfg.items() if k not in _METHOD_KEYS}
-    if isinstance(node.get("mapper"), dict):  # the onboard BEV is the method's local perception
-        node["mapper"] = {k: v for k, v in node["mapper"].items() if k != "bev"}  # (odg_plus_geo's window)
+    node = _without(cfg, _METHOD_KEYS)
     return hashlib.sha256(json.dumps(node, sort_keys=True, default=str).encode()).hexdigest()[:12]
 
 

@@ -58,10 +58,6 @@ class GeodesicSelector(TraversabilitySelector):
     def reset(self) -> None:
         self._prev = None
 
-    def _ray_clear(self, bev: BEVGrid, u: np.ndarray) -> bool:
-        s = np.arange(1, int(np.floor(self.near_range / bev.resolution + 1e-9)) + 1) * bev.resolution
-        return not bool((bev.lookup(s[:, None] * u[None]) == OBSTACLE).any())
-
     @staticmethod
     def _on_disc(bev: BEVGrid, waypoint) -> np.ndarray:
         """The waypoint, or where the ray to it leaves the largest disc about the robot inside the
@@ -73,18 +69,18 @@ class GeodesicSelector(TraversabilitySelector):
         return w if n <= radius or radius <= 0 else w * (radius / n)
 
     def select(self, bev: BEVGrid, d_hat, waypoint=None) -> Selection:
-        base = super().select(bev, d_hat)
+        _, u, _, near, st, _ = probe = self._probe(bev, d_hat)
+        base = self._decide(*probe)
         if waypoint is None or base.fallback:
             self._prev = None
             return base
         cm = bev_costmap(bev, self._on_disc(bev, waypoint), **self.field)
-        u = np.stack([np.cos(base.headings_rad), np.sin(base.headings_rad)], axis=1)
         r, c = cm.index(self.probe * u)
         costs = cm.goal_dist[r, c].astype(np.float64) + self.w_phi * np.radians(np.abs(self.phi_deg))
         admissible = base.admissible.copy()
         p = self._prev
         if p is not None and not admissible[p]:  # hysteresis: the kept heading needs its centre ray clear only
-            admissible[p] = self._ray_clear(bev, u[p])
+            admissible[p] = not (st[p, 0, near] == OBSTACLE).any()
         costs = np.where(admissible, costs, np.inf)
         j = int(np.lexsort((np.abs(self.phi_deg), costs))[0])
         if p is not None and np.isfinite(costs[p]) and costs[p] <= costs[j] + self.switch_margin:

@@ -73,6 +73,12 @@ class TraversabilitySelector:
         )
 
     def select(self, bev: BEVGrid, d_hat) -> Selection:
+        return self._decide(*self._probe(bev, d_hat))
+
+    def _probe(self, bev: BEVGrid, d_hat):
+        """Candidate headings ``theta`` (J,), their unit vectors ``u`` (J, 2), the sample distances
+        ``s`` (K; one every ``res``), the near-range mask ``near`` (K,) and the BEV states ``st``
+        (J, 3, K) on the centre ray (line 0) and both rails; then ``res``."""
         d = _unit(d_hat)
         theta = np.arctan2(d[1], d[0]) + np.radians(self.phi_deg)  # (J,)
         res = bev.resolution
@@ -83,7 +89,10 @@ class TraversabilitySelector:
         offsets = np.array([0.0, self.rail_offset, -self.rail_offset])
         # (J, 3 lines, K, 2): centre ray and both rails
         pts = s[None, None, :, None] * u[:, None, None, :] + offsets[None, :, None, None] * nrm[:, None, None, :]
-        st = bev.lookup(pts)
+        return theta, u, s, near, bev.lookup(pts), res
+
+    def _decide(self, theta, u, s, near, st, res) -> Selection:
+        """The two tiers of Eq. 7 on a :meth:`_probe`."""
         obst = st == OBSTACLE  # (J, 3, K)
         obst_any = obst.any(axis=1)  # (J, K)
         admissible = ~obst_any[:, near].any(axis=1)
