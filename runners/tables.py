@@ -50,6 +50,9 @@ def main(argv=None) -> int:
                     help=f"write the confidence-interval and paired tables (default: when n >= {AUTO_CI_N} per cell)")
     ap.add_argument("--archive", action="store_true",
                     help="also write records.jsonl.gz (all records, per-step log dropped) next to the tables")
+    ap.add_argument("--reference", action="append", default=[], metavar="METHOD",
+                    help="also write table_paired_<METHOD>.md/.tex: METHOD minus every other method on the same "
+                         "episodes (repeatable; table_paired.md stays odg_full's)")
     ap.add_argument("--wandb", action="store_true",
                     help="also log results.csv as a wandb table (offline unless WANDB_MODE=online)")
     args = ap.parse_args(argv)
@@ -84,7 +87,7 @@ def main(argv=None) -> int:
         print(summary, end="")
         n_cell = min_cell_count(df)
         if args.ci or (args.ci is None and n_cell >= AUTO_CI_N):
-            _write_ci_tables(records_to_frame(records, with_env_seed=True), out)
+            _write_ci_tables(records_to_frame(records, with_env_seed=True), out, args.reference)
         if args.archive and from_archive:
             print("[tables] the input is an archive already: --archive ignored")
         elif args.archive:
@@ -114,8 +117,9 @@ def _print_progress(sweep_dir: Path, records=None):
     return progress
 
 
-def _write_ci_tables(df, out: Path) -> None:
-    """table_ci.md/.tex and table_paired.md/.tex (paired ones only with odg_full present)."""
+def _write_ci_tables(df, out: Path, references=()) -> None:
+    """table_ci.md/.tex and table_paired.md/.tex (paired ones only with odg_full present), and
+    table_paired_<ref>.md/.tex for each other reference method asked for."""
     from odg.analysis.tables_ci import ci_latex, ci_markdown, paired_latex, paired_markdown
 
     md = ci_markdown(df)
@@ -129,6 +133,13 @@ def _write_ci_tables(df, out: Path) -> None:
         print(pmd)
     else:
         print("[tables] no odg_full episodes: no paired comparison")
+    for ref in references:
+        pmd = paired_markdown(df, ref)
+        if not pmd:
+            raise OdgError(f"--reference {ref}: no episodes of that method")
+        (out / f"table_paired_{ref}.md").write_text(pmd)
+        (out / f"table_paired_{ref}.tex").write_text(paired_latex(df, ref))
+        print(pmd)
 
 
 def _log_wandb(df, sweep: Path) -> None:

@@ -296,3 +296,17 @@ def test_methods_differing_in_every_method_group_still_pair():
     assert condition_of({"config": a2}) == condition_of({"config": b2})
     b3 = dict(b2, mapper={"overhead": {"resolution": 0.1}, "bev": {"extent": [3.0, 3.0, 3.0]}})
     assert condition_of({"config": b3}) != condition_of({"config": a2})
+
+
+def test_paired_tables_against_another_reference():
+    """``reference=``: the other method minus odg_full, the same p-values, its own names and label."""
+    df = _noobs_pairs([0] * 30, [1] * 5 + [0] * 25)
+    ref = TC.paired_markdown(df)
+    other = TC.paired_markdown(df, "odg_noca")
+    assert "| ODG-NoMaD (full) | CR ↓ | 30 | 3 | +0.17 [" in other
+    assert "| 0.062 | 0.250 | McNemar exact (5/30 discordant) |" in other and "| 0.062 | 0.250 |" in ref
+    assert "| ODG-NoMaD w/o coll. avoid. vs | metric |" in other
+    assert other.startswith("ODG-NoMaD w/o coll. avoid. minus the other method") and "ODG-NoMaD (full) minus" not in other
+    tex = TC.paired_latex(df, "odg_noca")
+    assert r"\label{tab:paired_odg_noca_all}" in tex and r"favours ODG-NoMaD w/o coll.\ avoid." in tex
+    assert TC.paired_markdown(df, "mppi") == ""  # absent reference: nothing

@@ -147,33 +147,37 @@ def ci_latex(df: pd.DataFrame) -> str:
     return "\n".join(out)
 
 
-def _paired(sub: pd.DataFrame) -> dict[str, dict[str, S.PairedComparison]]:
+def _paired(sub: pd.DataFrame, reference: str = S.REFERENCE) -> dict[str, dict[str, S.PairedComparison]]:
     res: dict[str, dict[str, S.PairedComparison]] = {}
-    for c in S.paired_comparisons(sub):
+    for c in S.paired_comparisons(sub, reference=reference):
         res.setdefault(c.other, {})[c.metric] = c
     return res
 
 
-def paired_over(sub: pd.DataFrame, res: dict) -> str:
+def paired_over(sub: pd.DataFrame, res: dict, reference: str = S.REFERENCE) -> str:
     """The per-table note: what the Δ CIs resample and the Holm family."""
-    ref = sub["method"] == S.REFERENCE
+    ref = sub["method"] == reference
     m = sum(not math.isnan(c.p_value) for by in res.values() for c in by.values())
     k = len(res)
     return (f"Δ CIs over the {S.describe_clusters(S.cluster_labels(sub)[ref])} of the matched pairs; Holm over "
             f"the {m} tests of this table ({k} comparison{'s' if k != 1 else ''} × {len(LABELS)} metrics)")
 
 
-def paired_markdown(df: pd.DataFrame) -> str:
-    """Paired comparisons of ``odg_full`` with every other method, per scope, as Markdown: one row
-    per (method, metric) with pairs, clusters, Δ [CI], p, Holm p and the test (empty string when
-    ``odg_full`` is absent)."""
+def _ref_name(reference: str) -> str:
+    return METHOD_TEXT.get(reference, reference)
+
+
+def paired_markdown(df: pd.DataFrame, reference: str = S.REFERENCE) -> str:
+    """Paired comparisons of ``reference`` (default ``odg_full``) with every other method, per
+    scope, as Markdown: one row per (method, metric) with pairs, clusters, Δ [CI], p, Holm p and
+    the test (empty string when ``reference`` is absent)."""
     lines = []
     for scope, sub in scopes(df).items():
-        res = _paired(sub)
+        res = _paired(sub, reference)
         if not res:
             continue
-        lines += [f"**{scope_title(scope, sub)}**", "", f"{paired_over(sub, res)}.", "",
-                  "| ODG-NoMaD (full) vs | metric | pairs | clusters | Δ [95 % CI] | p | p (Holm) | test |",
+        lines += [f"**{scope_title(scope, sub)}**", "", f"{paired_over(sub, res, reference)}.", "",
+                  f"| {_ref_name(reference)} vs | metric | pairs | clusters | Δ [95 % CI] | p | p (Holm) | test |",
                   "|:---|:---|---:|---:|---:|---:|---:|:---|"]
         for other, by in res.items():
             for lab in LABELS:
@@ -183,29 +187,33 @@ def paired_markdown(df: pd.DataFrame) -> str:
                     str(c.diff.clusters), fmt_estimate(c.diff, DECIMALS[lab], signed=True),
                     fmt_p(c.p_value, c.note), fmt_p(c.p_holm), c.test]) + " |")
         lines.append("")
-    return "\n".join([f"{_PAIRED_NOTE}.", ""] + lines) if lines else ""
+    note = _PAIRED_NOTE.replace("ODG-NoMaD (full)", _ref_name(reference))
+    return "\n".join([f"{note}.", ""] + lines) if lines else ""
 
 
 def _tex_p(text: str) -> str:
     return text.replace("<", "$<$").replace("*", "$^*$")
 
 
-def paired_latex(df: pd.DataFrame) -> str:
-    """The tables of :func:`paired_markdown` as booktabs ``table*`` (label ``tab:paired_<scope>``)."""
+def paired_latex(df: pd.DataFrame, reference: str = S.REFERENCE) -> str:
+    """The tables of :func:`paired_markdown` as booktabs ``table*`` (label ``tab:paired_<scope>``,
+    ``tab:paired_<reference>_<scope>`` for another reference than ``odg_full``)."""
     out = []
+    name = METHOD_LATEX.get(reference, latex_escape(reference))
+    label = "" if reference == S.REFERENCE else f"{reference}_"
     for scope, sub in scopes(df).items():
-        res = _paired(sub)
+        res = _paired(sub, reference)
         if not res:
             continue
         lines = [r"\begin{table*}[t]", r"\centering",
-                 r"\caption{" + latex_escape(scope_title(scope, sub)) + r": ODG-NoMaD (full) minus each method "
+                 r"\caption{" + latex_escape(scope_title(scope, sub)) + ": " + name + r" minus each method "
                  r"over the same episodes; mean difference with 95\,\% bootstrap CI resampling clusters of matched "
                  r"pairs, two-sided $p$ of the named test (McNemar exact: binomial test on the discordant episode "
                  r"pairs; permutation: paired sign-flip test of the mean, exact up to $2^{13}$ patterns, else "
                  r"10{,}000; over layouts: whole clusters flipped; $^*$ nothing to test, $p=1$) and its Holm "
-                 r"adjustment. " + tex(paired_over(sub, res)) + r". $\Delta>0$ favours ODG-NoMaD (full) "
+                 r"adjustment. " + tex(paired_over(sub, res, reference)) + r". $\Delta>0$ favours " + name + " "
                  r"for SR and SPL, $\Delta<0$ for Clo.\ and CR.}",
-                 r"\label{tab:paired_" + scope + "}", r"\small", r"\setlength{\tabcolsep}{4pt}",
+                 r"\label{tab:paired_" + label + scope + "}", r"\small", r"\setlength{\tabcolsep}{4pt}",
                  r"\begin{tabular}{l l r r c r r l}", r"\toprule",
                  r"vs & metric & pairs & clusters & $\Delta$ [95\,\% CI] & $p$ & $p_\mathrm{Holm}$ & test \\",
                  r"\midrule"]
