@@ -5,20 +5,25 @@
 #   arch: EfficientNet width/depth 0.35 (same module tree; DESIGN §5 measured ~1 s/step at batch 32)
 #   steps/lr: NoMaD trains far longer at lr 1e-4; our short runs use lr 3e-4 (see README).
 #   recipe: fast = plain swish + channels-last (same loss, benchmarks/bench_train.py); eager = v1's.
-# v3 (this file): v2's DART expert data (runners/make_dataset.py --recipe expert) with samples from
-# each trajectory's first frame (pad_start: the shared start view of the 3 routes per start, the only
-# place the data's multimodality reaches a label), warm-started from v2's weights; exported as
-# nomad_sim_v3 until it passes runners/eval_policy.py's gates. Earlier checkpoints:
-#   v2: pad_start=false init_from='' steps=3500 out_dir=checkpoints/train_v2 export=odg/assets/nomad_sim_v2.pth
-#   v1: dataset=data/sim_dataset.npz recipe=eager pad_start=false init_from='' steps=4000 export=odg/assets/nomad_sim.pth
-dataset: data/sim_dataset_v2.npz
-out_dir: checkpoints/train_v3
-export: odg/assets/nomad_sim_v3.pth
+# v4 (this file): v2's frames with v4's alternative labels (runners/make_dataset.py --alt-goals 3):
+# a goal-masked sample's label is drawn among its own route and the expert's routes from the same
+# pose toward 3 goals right / ahead / left (explore_alternatives), so every view, not only the start,
+# carries several futures; goal frames reach 40 steps (~3 m, the goal gate's 2-3 m; v1-v3: 20);
+# warm-started from v2's exported weights; exported as nomad_sim_v4 until it passes
+# runners/eval_policy.py's gates. Earlier checkpoints:
+#   v3: dataset=data/sim_dataset_v2.npz explore_alternatives=false max_dist=20 init_from=checkpoints/train_v2/train_state.pt steps=5000 out_dir=checkpoints/train_v3 export=odg/assets/nomad_sim_v3.pth
+#   v2: pad_start=false init_from='' steps=3500 out_dir=checkpoints/train_v2 export=odg/assets/nomad_sim_v2.pth (+ v3's dataset/explore/max_dist)
+#   v1: dataset=data/sim_dataset.npz recipe=eager pad_start=false init_from='' steps=4000 export=odg/assets/nomad_sim.pth (+ explore_alternatives=false max_dist=20)
+dataset: data/sim_dataset_v4.npz
+out_dir: checkpoints/train_v4
+export: odg/assets/nomad_sim_v4.pth
 pad_start: true
-init_from: checkpoints/train_v2/train_state.pt
+init_from: odg/assets/nomad_sim_v2.pth
+explore_alternatives: true
+max_dist: 40
 recipe: fast
 arch: {width_coefficient: 0.35, depth_coefficient: 0.35}
-steps: 6000
+steps: 5000
 batch_size: 32
 lr: 3.0e-4
 weight_decay: 0.01

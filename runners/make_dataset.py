@@ -1,13 +1,15 @@
 """Render the policy's training data in procedurally generated offices.
 
     python runners/make_dataset.py --recipe expert --rooms 128 --out data/sim_dataset_v2.npz --workers 2
+    python runners/make_dataset.py --recipe expert --rooms 128 --alt-goals 3 --out data/sim_dataset_v4.npz
     python runners/make_dataset.py --recipe v1 --rooms 64 --out data/sim_dataset.npz   # the v1 data
 
 ``--recipe expert`` (default): DART expert demonstrations with clutter, near-obstacle starts and
 several goals per start (:mod:`odg.policy.expert_data`); ``v1``: the pure-pursuit trajectories
 the ``nomad_sim_v1`` checkpoint was trained on (:mod:`odg.policy.datagen`). Rooms come from :func:`odg.sim.procgen.generate_office` with the ``train`` seed range (never an
 evaluation layout). Output: one ``.npz`` with ``frames`` (N, 96, 96, 3) uint8, ``poses`` (N, 3)
-and ``traj_ids`` (N,) (and, for ``expert``, the label positions ``labels`` (N, 8, 2)), plus the
+and ``traj_ids`` (N,) (and, for ``expert``, the label positions ``labels`` (N, 8, 2); with
+``--alt-goals K`` also ``alt_labels`` (N, K, 8, 2), the same frames' labels toward K other goals), plus the
 generator settings. Deterministic for a given ``--seed``.
 """
 
@@ -43,6 +45,8 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0, help="first room seed (train split)")
     ap.add_argument("--trajs-per-room", type=int, default=None, help="v1 only (default 2)")
     ap.add_argument("--steps", type=int, default=None, help="max steps per trajectory (v1 240, expert 100)")
+    ap.add_argument("--alt-goals", type=int, default=0,
+                    help="expert only: labels toward this many other goals per step too (v4: 3; 0: v2's data)")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", default="data/sim_dataset_v2.npz")
     a = ap.parse_args(argv)
@@ -50,7 +54,8 @@ def main(argv=None) -> int:
         cfg = DataGenConfig(trajs_per_room=a.trajs_per_room or DataGenConfig.trajs_per_room,
                             max_steps_per_traj=a.steps or DataGenConfig.max_steps_per_traj)
     else:
-        cfg = ExpertDataConfig(max_steps_per_traj=a.steps or ExpertDataConfig.max_steps_per_traj)
+        cfg = ExpertDataConfig(max_steps_per_traj=a.steps or ExpertDataConfig.max_steps_per_traj,
+                               alt_goals=a.alt_goals)
     seeds = list(range(a.seed, a.seed + a.rooms))
     parts: dict[int, dict] = {}
     t0 = time.time()
@@ -62,7 +67,8 @@ def main(argv=None) -> int:
                   f"elapsed={time.time() - t0:.0f}s", flush=True)
     out = Path(a.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    keys = ("frames", "poses", "traj_ids") + (("labels",) if a.recipe == "expert" else ())
+    keys = ("frames", "poses", "traj_ids") + (("labels",) if a.recipe == "expert" else ()) + \
+        (("alt_labels",) if a.recipe == "expert" and a.alt_goals else ())
     cat = {key: np.concatenate([parts[s][key] for s in seeds]) for key in keys}
     tmp = out.with_suffix(".tmp.npz")
     np.savez(tmp, **cat, rate_hz=cfg.rate_hz, room_seeds=np.array(seeds), config=str(asdict(cfg)), recipe=a.recipe)

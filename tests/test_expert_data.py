@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import copy
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -177,3 +178,69 @@ def test_fast_recipe_keeps_the_loss_and_exports_plain_weights(room, tmp_path):
                        base.state_dict()["vision_encoder.obs_encoder._conv_stem.weight"])
     with pytest.raises(ValueError, match="recipe"):
         prepare_model(base, "compiled")
+
+
+@pytest.fixture(scope="module")
+def room_alt(room):
+    _, cfg = room
+    return record_room_expert(7, replace(cfg, alt_goals=3))
+
+
+def test_alternative_labels_keep_v2_data_and_fan_out_collision_free(room, room_alt):
+    """v4 data: the same frames, poses and labels as v2's (its own random stream), plus per step
+    K rollouts toward sector goals right / ahead / left of the heading, clear of the true scene."""
+    d, cfg = room
+    a = room_alt
+    for k in ("frames", "poses", "labels", "traj_ids"):
+        assert np.array_equal(a[k], d[k]), k
+    al = a["alt_labels"]
+    assert al.shape == (len(d["frames"]), 3, 8, 2)
+    ok = np.isfinite(al).all(axis=(2, 3))
+    assert 0.5 < ok.mean() <= 1.0
+    # sector 0 lies right of the heading (negative body y), sector 2 left: the routes part that way
+    end = al[:, :, -1]
+    assert np.nanmean(end[:, 0, 1]) < np.nanmean(end[:, 1, 1]) < np.nanmean(end[:, 2, 1])
+    # each alternative is the expert's rollout along a route planned on the true scene: off obstacles
+    layout, _ = add_clutter(generate_office(7), np.random.default_rng(7), cfg)
+    th = d["poses"][:, 2].astype(float)[:, None]
+    x, y = al[..., 0], al[..., 1]
+    wx = d["poses"][:, 0:1, None] + np.cos(th)[..., None] * x - np.sin(th)[..., None] * y
+    wy = d["poses"][:, 1:2, None] + np.sin(th)[..., None] * x + np.cos(th)[..., None] * y
+    pts = np.stack([wx[ok], wy[ok]], -1).reshape(-1, 2)[::7]
+    assert true_clearance(layout, pts.astype(float)).min() > ROBOT.radius - 0.03
+    # and the fan is wider than one label: the endpoints of a step's routes differ
+    spread = np.nanmean(np.linalg.norm(end[:, 0] - end[:, 2], axis=-1))
+    assert spread > 0.15
+
+
+def test_goal_masked_samples_draw_among_own_and_finite_alternatives():
+    """explore_alternatives: a goal-masked sample's label is its own or one of its finite
+    alternatives, uniformly; a goal-conditioned or negative sample keeps its own."""
+    n, rng = 60, np.random.default_rng(0)
+    frames = rng.integers(0, 255, (n, 96, 96, 3), dtype=np.uint8)
+    poses = np.zeros((n, 3))
+    tids = np.repeat([0, 1], n // 2)
+    own = np.zeros((n, 8, 2), np.float32)
+    own[..., 0] = np.arange(1, 9) * 0.05  # straight ahead
+    alt = np.full((n, 3, 8, 2), np.nan, np.float32)
+    for k, side in ((0, -1.0), (2, 1.0)):  # alternative 1 is missing (no route)
+        alt[:, k, :, 0] = np.arange(1, 9) * 0.05
+        alt[:, k, :, 1] = side * np.arange(1, 9) * 0.03
+    spec = SampleSpec(explore_alternatives=True)
+    ds = TrajectoryDataset(frames, poses, tids, spec, labels=own, alt_labels=alt)
+    with pytest.raises(ValueError, match="alt_labels"):
+        TrajectoryDataset(frames, poses, tids, spec, labels=own)
+    ref = {name: normalize_deltas(get_delta(lab.astype(np.float64) / spec.metres_per_unit))
+           for name, lab in (("own", own[0]), ("right", alt[0, 0]), ("left", alt[0, 2]))}
+    counts = {"own": 0, "right": 0, "left": 0}
+    for s in range(40):
+        b = ds.batch(np.arange(len(ds)), np.random.default_rng(s))
+        for act, masked, keep in zip(b["actions"].numpy(), b["goal_mask"].numpy(), b["action_mask"].numpy()):
+            hit = [name for name, r in ref.items() if np.allclose(act, r, atol=1e-5)]
+            assert len(hit) == 1  # never the missing alternative's NaNs
+            if not masked or not keep:
+                assert hit == ["own"]
+            else:
+                counts[hit[0]] += 1
+    total = sum(counts.values())
+    assert all(abs(c / total - 1 / 3) < 0.05 for c in counts.values()), counts

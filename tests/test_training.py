@@ -269,3 +269,22 @@ def test_init_from_warm_starts_weights_only(tiny_dataset, tmp_path):
     name = next(n for n in src["model"] if n.endswith("weight") and src["model"][n].dim() > 1)
     assert torch.allclose(w["model"][name], src["model"][name], atol=1e-6)
     assert not torch.allclose(k["model"][name], src["model"][name], atol=1e-3)
+
+
+def test_init_from_an_exported_checkpoint(tiny_dataset, tmp_path):
+    """init_from a .pth (the exported EMA weights, fp16): the fresh run starts from those weights."""
+    path, _ = tiny_dataset
+    base = dict(dataset=str(path), arch=ARCH, batch_size=4, save_every=100, val_every=100, warmup_steps=1,
+                threads=1, lr=1e-3)
+    train(TrainConfig(out_dir=str(tmp_path / "a"), export=str(tmp_path / "a.pth"), steps=3, **base), **QUIET)
+    warm = TrainConfig(out_dir=str(tmp_path / "b"), export=str(tmp_path / "b.pth"), steps=1,
+                       init_from=str(tmp_path / "a.pth"), **base)
+    warm.lr = 1e-12
+    train(warm, **QUIET)
+    src = torch.load(tmp_path / "a.pth", map_location="cpu")
+    w = _state(tmp_path / "b")
+    name = next(n for n in src if n.endswith("weight") and src[n].dim() > 1)
+    assert torch.allclose(w["model"][name], src[name].float(), atol=1e-6)
+    with pytest.raises(Exception, match="not found"):
+        train(TrainConfig(out_dir=str(tmp_path / "c"), export=str(tmp_path / "c.pth"), steps=1,
+                          init_from=str(tmp_path / "missing.pth"), **base), **QUIET)

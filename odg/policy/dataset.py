@@ -15,6 +15,12 @@ the first frame, as the deployment runtime fills its context (:mod:`odg.policy.r
 these samples see the shared start view of the several routes (goals) driven from one start, so
 only they carry the data's multimodality into a label; NoMaD's ``ViNT_Dataset`` starts after the
 context, as ``pad_start=False`` (v1, v2) does.
+
+With ``alt_labels`` (N, K, T, 2) (v4 data: the expert's rollouts from the same pose toward K
+other goals) and ``explore_alternatives``, a goal-masked sample's label is drawn uniformly among
+its own and its finite alternatives: with no goal, every route the expert could have taken from
+that view is a right answer, which is what NoMaD's undirected exploration mode models. A
+goal-conditioned sample keeps its own label (the goal frame lies on its own route).
 """
 
 from __future__ import annotations
@@ -36,17 +42,22 @@ class SampleSpec:
     negative_prob: float = 0.1
     metres_per_unit: float = 0.31 / 4.0  # max_v / rate, as NoMaD's deployment
     pad_start: bool = False  # samples at t < C with the first frame repeated as context
+    explore_alternatives: bool = False  # goal-masked samples draw their label among own + alt_labels
 
 
 class TrajectoryDataset:
     """Index of valid steps over arrays ``frames`` (N,96,96,3) uint8, ``poses`` (N,3), ``traj_ids``."""
 
     def __init__(self, frames: np.ndarray, poses: np.ndarray, traj_ids: np.ndarray, spec: SampleSpec = SampleSpec(),
-                 trajectories: np.ndarray | None = None, labels: np.ndarray | None = None):
+                 trajectories: np.ndarray | None = None, labels: np.ndarray | None = None,
+                 alt_labels: np.ndarray | None = None):
         self.frames, self.poses, self.traj_ids, self.spec = frames, poses.astype(np.float64), traj_ids, spec
         if labels is not None and labels.shape[1] < spec.horizon:
             raise ValueError(f"labels hold {labels.shape[1]} positions per step, the horizon is {spec.horizon}")
+        if spec.explore_alternatives and (alt_labels is None or labels is None):
+            raise ValueError("explore_alternatives needs labels and alt_labels (v4 data: make_dataset.py --alt-goals)")
         self.labels = labels
+        self.alt_labels = alt_labels if spec.explore_alternatives else None
         change = np.flatnonzero(np.diff(traj_ids)) + 1
         starts = np.concatenate([[0], change])
         ends = np.concatenate([change, [len(traj_ids)]])
@@ -63,11 +74,16 @@ class TrajectoryDataset:
     def __len__(self) -> int:
         return len(self.index)
 
-    def actions(self, t: np.ndarray) -> np.ndarray:
-        """Normalised deltas (B, T, 2) of the next T positions in the robot frame at t."""
+    def actions(self, t: np.ndarray, alt: np.ndarray | None = None) -> np.ndarray:
+        """Normalised deltas (B, T, 2) of the next T positions in the robot frame at t (with
+        ``alt``, rows where it is >= 0 take that alternative label instead of their own)."""
         T, mpu = self.spec.horizon, self.spec.metres_per_unit
         if self.labels is not None:
-            return normalize_deltas(get_delta(self.labels[t, :T].astype(np.float64) / mpu)).astype(np.float32)
+            pos = self.labels[t, :T].astype(np.float64)
+            if alt is not None and (alt >= 0).any():
+                r = np.flatnonzero(alt >= 0)
+                pos[r] = self.alt_labels[t[r], alt[r], :T]
+            return normalize_deltas(get_delta(pos / mpu)).astype(np.float32)
         fut = self.poses[t[:, None] + np.arange(1, T + 1)[None]]  # (B, T, 3)
         x0, y0, th = self.poses[t, 0:1], self.poses[t, 1:2], self.poses[t, 2:3]
         dx, dy = fut[..., 0] - x0, fut[..., 1] - y0
@@ -93,10 +109,17 @@ class TrajectoryDataset:
         else:
             negative[:] = False
         goal_mask = (rng.random(len(t)) < goal_mask_prob).astype(np.int64)
+        alt = None
+        if self.alt_labels is not None:  # a goal-masked sample: own or a finite alternative, uniformly
+            ok = np.isfinite(self.alt_labels[t][:, :, :, 0]).all(-1)  # (B, K)
+            choice = np.floor(rng.random(len(t)) * (1 + ok.sum(1))).astype(int) - 1  # -1: own
+            order = np.argsort(~ok, axis=1, kind="stable")  # the finite alternatives first
+            alt = np.where(choice >= 0, order[np.arange(len(t)), np.maximum(choice, 0)], -1)
+            alt[(goal_mask == 0) | negative] = -1
         return {
             "obs": torch.from_numpy(np.ascontiguousarray(obs)),
             "goal": torch.from_numpy(np.ascontiguousarray(self.frames[goal_idx])),
-            "actions": torch.from_numpy(self.actions(t)),
+            "actions": torch.from_numpy(self.actions(t, alt)),
             "distance": torch.from_numpy(dist.astype(np.float32)),
             "action_mask": torch.from_numpy((~negative).astype(np.float32)),
             "goal_mask": torch.from_numpy(goal_mask),

@@ -19,6 +19,14 @@ that the deployment PD controller commands. Here, per room:
 
 Each step stores the onboard RGB frame (96x96, the deployment resize), the true pose, and the
 label positions ``(8, 2)`` in metres in the robot frame at that step.
+
+With ``alt_goals = K > 0`` (v4) every step also stores ``alt_labels (K, 8, 2)``: the expert's
+rollout from the same pose toward K other free goals 1.5-3 m away, one per sector of the
+half-plane ahead (:func:`sector_goals`), re-drawn and re-planned on the true scene every
+``alt_replan_every`` steps (NaN where no route exists). One view then carries several
+futures everywhere, not only at the shared start of a start's routes: the multimodality that
+NoMaD's exploration mode learns from its human data. The alternatives draw from their own random
+stream, so frames, poses and labels are v2's, bit for bit.
 """
 
 from __future__ import annotations
@@ -57,6 +65,10 @@ class ExpertDataConfig:
     noise_w: tuple[float, float] = (0.3, 1.0)  # OU noise std on w (rad/s)
     noise_v_frac: float = 0.25  # multiplicative noise std on v
     substeps: int = 5
+    alt_goals: int = 0  # v4: per trajectory, labels toward this many other goals too (0: v2's data)
+    alt_replan_every: int = 4  # steps between re-plans of the alternative routes from the current pose
+    alt_fov_deg: float = 180.0  # the alternatives' goals: one per equal sector of this fan about the heading
+    alt_range: tuple[float, float] = (1.5, 3.0)  # m from the robot
 
 
 def _plan(grid, a, b):
@@ -142,6 +154,31 @@ def add_clutter(layout: Layout, rng: np.random.Generator, cfg: ExpertDataConfig)
     return replace(layout, furniture=tuple(layout.furniture) + tuple(placed)), pairs
 
 
+def sector_goals(pose: np.ndarray, clear: np.ndarray, origin, res, rng: np.random.Generator,
+                 cfg: ExpertDataConfig) -> list:
+    """One free goal per sector of the half-plane ahead (``cfg.alt_goals`` equal sectors of
+    ±``alt_fov_deg``/2 about the heading), ``alt_range`` metres away; None where a sector has
+    none. Where the room is open, the routes to them part (left, ahead, right); in a corridor
+    they all start along it: a fan only where the room offers one."""
+    k = cfg.alt_goals
+    half = math.radians(cfg.alt_fov_deg) / 2
+    edges = np.linspace(-half, half, k + 1)
+    h, w = clear.shape
+    out = []
+    for j in range(k):
+        goal = None
+        for _try in range(12):
+            a = pose[2] + rng.uniform(edges[j], edges[j + 1])
+            d = rng.uniform(*cfg.alt_range)
+            xy = pose[:2] + d * np.array([math.cos(a), math.sin(a)])
+            r, c = cell_of(xy, origin, res)
+            if 0 <= r < h and 0 <= c < w and clear[r, c] >= cfg.clearance:
+                goal = xy
+                break
+        out.append(goal)
+    return out
+
+
 def _near_start(clear: np.ndarray, origin, res, rng, cfg: ExpertDataConfig) -> np.ndarray | None:
     """A pose close to an obstacle, heading within ±45° of the direction to it."""
     lo, hi = cfg.near_clearance
@@ -155,7 +192,8 @@ def _near_start(clear: np.ndarray, origin, res, rng, cfg: ExpertDataConfig) -> n
 
 
 def record_room_expert(seed: int, cfg: ExpertDataConfig = ExpertDataConfig(), split: str = "train") -> dict[str, np.ndarray]:
-    """Frames (N, 96, 96, 3) uint8, poses (N, 3), labels (N, horizon, 2) m and trajectory ids (N,)."""
+    """Frames (N, 96, 96, 3) uint8, poses (N, 3), labels (N, horizon, 2) m and trajectory ids (N,)
+    (and with ``cfg.alt_goals`` the alternatives' ``alt_labels`` (N, K, horizon, 2) m)."""
     if split != "train":
         raise OdgError(f"training data comes from the train split only, not {split!r}")
     rng = np.random.default_rng(seed)
@@ -165,7 +203,8 @@ def record_room_expert(seed: int, cfg: ExpertDataConfig = ExpertDataConfig(), sp
     res, origin = grid.resolution, grid.origin_xy
     robot = RobotSpec()
     dt = 1.0 / cfg.rate_hz
-    frames, poses, labels, tids = [], [], [], []
+    frames, poses, labels, tids, alts = [], [], [], [], []
+    nan_label = np.full((cfg.horizon, 2), np.nan)
     tid = seed * 1000
     with World(layout, randomize_colors=rng, onboard=OnboardCameraSpec()) as world:
         world.spawn_robot(1.0, 1.0, 0.0)
@@ -198,12 +237,21 @@ def record_room_expert(seed: int, cfg: ExpertDataConfig = ExpertDataConfig(), sp
                 sigma = rng.uniform(*cfg.noise_w) if rng.random() < cfg.noise_prob else 0.0
                 ou = 0.0
                 pose = start.copy()
-                for _step in range(cfg.max_steps_per_traj):
+                alt_rng = np.random.default_rng([seed, tid])  # its own stream: v2's draws stay as they were
+                alt_paths: list = [None] * cfg.alt_goals
+                for step_i in range(cfg.max_steps_per_traj):
                     world.set_pose(*pose)
                     frames.append(resize_frame(world.onboard_frame().rgb))
                     poses.append(pose.copy())
                     labels.append(expert_rollout(pose, path, look, speed, robot, dt, cfg.horizon, cfg.substeps))
                     tids.append(tid)
+                    if cfg.alt_goals:
+                        if step_i % cfg.alt_replan_every == 0:
+                            alt_paths = [None if g is None else _plan(grid, pose[:2], g)
+                                         for g in sector_goals(pose, clear, origin, res, alt_rng, cfg)]
+                        alts.append([nan_label if p is None or len(p) < 2 else
+                                     expert_rollout(pose, p, look, speed, robot, dt, cfg.horizon, cfg.substeps)
+                                     for p in alt_paths])
                     if np.linalg.norm(path[-1] - pose[:2]) < 0.15:
                         break
                     v, w = expert_command(pose, path, look, speed, robot, dt)
@@ -215,9 +263,12 @@ def record_room_expert(seed: int, cfg: ExpertDataConfig = ExpertDataConfig(), sp
                         break  # the noisy robot would touch something: this trajectory ends here
                     pose = nxt
     n = len(frames)
-    return {
+    out = {
         "frames": np.stack(frames) if n else np.zeros((0, 96, 96, 3), np.uint8),
         "poses": np.asarray(poses, dtype=np.float32).reshape(-1, 3),
         "labels": np.asarray(labels, dtype=np.float32).reshape(-1, cfg.horizon, 2),
         "traj_ids": np.asarray(tids, dtype=np.int64),
     }
+    if cfg.alt_goals:
+        out["alt_labels"] = np.asarray(alts, dtype=np.float32).reshape(-1, cfg.alt_goals, cfg.horizon, 2)
+    return out

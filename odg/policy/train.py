@@ -26,7 +26,7 @@ from diffusers.optimization import get_scheduler
 from diffusers.training_utils import EMAModel
 from tqdm import tqdm
 
-from odg.policy.checkpoint import save_nomad
+from odg.policy.checkpoint import load_into, load_state_dict_file, save_nomad
 from odg.policy.dataset import SampleSpec, TrajectoryDataset, normalize_images
 from odg.policy.nomad import build_nomad
 
@@ -55,7 +55,9 @@ class TrainConfig:
     max_v: float = 0.31
     rate_hz: float = 4.0
     pad_start: bool = False  # SampleSpec.pad_start: samples from a trajectory's first frame
-    init_from: str = ""  # a train_state.pt whose model and EMA weights start a fresh run (warm start)
+    init_from: str = ""  # a train_state.pt, or an exported .pth, whose weights start a fresh run (warm start)
+    max_dist: int = 20  # SampleSpec.max_dist: goal frames up to this many steps ahead
+    explore_alternatives: bool = False  # SampleSpec.explore_alternatives (v4 data's alt_labels)
     recipe: str = "fast"  # fast | eager (the v1 checkpoint's: plain eager, NCHW, memory-efficient swish)
 
 
@@ -127,10 +129,13 @@ def train(cfg: TrainConfig, log=print) -> dict:
     data = np.load(cfg.dataset)
     frames, poses, tids = data["frames"], data["poses"], data["traj_ids"]
     labels = data["labels"] if "labels" in data.files else None  # expert (DART) labels
-    spec = SampleSpec(metres_per_unit=cfg.max_v / cfg.rate_hz, pad_start=cfg.pad_start)
+    alt = data["alt_labels"] if cfg.explore_alternatives and "alt_labels" in data.files else None
+    spec = SampleSpec(metres_per_unit=cfg.max_v / cfg.rate_hz, pad_start=cfg.pad_start, max_dist=cfg.max_dist,
+                      explore_alternatives=cfg.explore_alternatives)
     tr_ids, va_ids = _split(tids, cfg.val_fraction, cfg.seed)
-    train_ds = TrajectoryDataset(frames, poses, tids, spec, trajectories=tr_ids, labels=labels)
-    val_ds = TrajectoryDataset(frames, poses, tids, spec, trajectories=va_ids, labels=labels) if len(va_ids) else None
+    train_ds = TrajectoryDataset(frames, poses, tids, spec, trajectories=tr_ids, labels=labels, alt_labels=alt)
+    val_ds = (TrajectoryDataset(frames, poses, tids, spec, trajectories=va_ids, labels=labels, alt_labels=alt)
+              if len(va_ids) else None)
     log(f"[train] {len(train_ds)} train / {len(val_ds) if val_ds else 0} val samples from {len(frames)} frames")
 
     torch.manual_seed(cfg.seed)
@@ -157,6 +162,11 @@ def train(cfg: TrainConfig, log=print) -> dict:
             torch.set_rng_state(st["torch_global_rng"])
         step = int(st["step"])
         log(f"[train] resumed from {state_path} at step {step}")
+    elif cfg.init_from and Path(cfg.init_from).suffix == ".pth":
+        # warm start from an exported checkpoint (its EMA weights): the model and a fresh EMA of it
+        load_into(model, load_state_dict_file(cfg.init_from), cfg.init_from)
+        ema = EMAModel(model.parameters(), power=cfg.ema_power)
+        log(f"[train] weights from the exported {cfg.init_from} (model and a fresh EMA)")
     elif cfg.init_from:
         # warm start: weights only; optimiser, schedule, step and RNG start afresh
         st = torch.load(cfg.init_from, map_location="cpu", weights_only=False)
