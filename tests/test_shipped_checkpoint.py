@@ -79,3 +79,20 @@ def test_named_policies_point_at_their_checkpoints():
     assert meta["trained_steps"] == 3500 and meta["train_config"]["recipe"] == "fast"
     assert meta["train_config"]["dataset"].endswith("sim_dataset_v2.npz")
     load_nomad(v2.checkpoint)  # strict
+
+
+def test_the_v4_candidate_is_the_alternative_label_run():
+    """policy=nomad_sim_v4 loads strictly and is what its sidecar says: 8,000 steps on the v4
+    labels (explore_alternatives, goal frames up to 40 steps), warm-started from v2's weights."""
+    from hydra import compose, initialize_config_dir
+
+    import odg.config  # noqa: F401  (resolvers)
+
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        v4 = compose("config", overrides=["policy=nomad_sim_v4"]).policy
+    assert v4.checkpoint == str(ROOT / "odg" / "assets" / "nomad_sim_v4.pth") and v4.name == "nomad_sim_v4"
+    tc = read_sidecar(v4.checkpoint)["train_config"]
+    assert read_sidecar(v4.checkpoint)["trained_steps"] == 8000
+    assert tc["explore_alternatives"] and tc["max_dist"] == 40 and tc["init_from"].endswith("nomad_sim_v2.pth")
+    assert tc["dataset"].endswith("sim_dataset_v4.npz")
+    load_nomad(v4.checkpoint)  # strict
