@@ -23,7 +23,7 @@ explore_alternatives: true
 max_dist: 40
 recipe: fast
 arch: {width_coefficient: 0.35, depth_coefficient: 0.35}
-steps: 5000
+steps: 8000      # v4 ran 8,000 (README: threads=2 max_minutes=110, 90 min on a quiet 2-core VM)
 batch_size: 32
 lr: 3.0e-4
 weight_decay: 0.01

@@ -163,7 +163,6 @@ def sector_goals(pose: np.ndarray, clear: np.ndarray, origin, res, rng: np.rando
     k = cfg.alt_goals
     half = math.radians(cfg.alt_fov_deg) / 2
     edges = np.linspace(-half, half, k + 1)
-    h, w = clear.shape
     out = []
     for j in range(k):
         goal = None
@@ -171,8 +170,7 @@ def sector_goals(pose: np.ndarray, clear: np.ndarray, origin, res, rng: np.rando
             a = pose[2] + rng.uniform(edges[j], edges[j + 1])
             d = rng.uniform(*cfg.alt_range)
             xy = pose[:2] + d * np.array([math.cos(a), math.sin(a)])
-            r, c = cell_of(xy, origin, res)
-            if 0 <= r < h and 0 <= c < w and clear[r, c] >= cfg.clearance:
+            if clearance_at(clear, xy, origin, res) >= cfg.clearance:
                 goal = xy
                 break
         out.append(goal)
