@@ -34,8 +34,8 @@ figures: $(STAMP)  ## Figs. 5-7 from a finished sweep
 
 report: tables figures
 
-dataset: $(STAMP)  ## training data for conf/train.yaml (v4: DART expert + 3 alternative labels per step, 128 procedural offices, ~8-15 min)
-	$(BIN)/python runners/make_dataset.py --recipe expert --rooms 128 --alt-goals 3 --out data/sim_dataset_v4.npz
+dataset: $(STAMP)  ## training data for conf/train.yaml (v5: DART expert + 5 alternatives per step with their goal views, 128 procedural offices, ~15 min)
+	$(BIN)/python runners/make_dataset.py --recipe expert --rooms 128 --alt-goals 5 --alt-fov 270 --alt-goal-frames --out data/sim_dataset_v5.npz
 
 train: $(STAMP)  ## train (or resume) the sim checkpoint; rerun to continue
 	$(BIN)/python runners/train_policy.py $(ARGS)

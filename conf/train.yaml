@@ -5,25 +5,28 @@
 #   arch: EfficientNet width/depth 0.35 (same module tree; DESIGN §5 measured ~1 s/step at batch 32)
 #   steps/lr: NoMaD trains far longer at lr 1e-4; our short runs use lr 3e-4 (see README).
 #   recipe: fast = plain swish + channels-last (same loss, benchmarks/bench_train.py); eager = v1's.
-# v4 (this file): v2's frames with v4's alternative labels (runners/make_dataset.py --alt-goals 3):
-# a goal-masked sample's label is drawn among its own route and the expert's routes from the same
-# pose toward 3 goals right / ahead / left (explore_alternatives), so every view, not only the start,
-# carries several futures; goal frames reach 40 steps (~3 m, the goal gate's 2-3 m; v1-v3: 20);
-# warm-started from v2's exported weights; exported as nomad_sim_v4 until it passes
-# runners/eval_policy.py's gates. Earlier checkpoints:
-#   v3: dataset=data/sim_dataset_v2.npz explore_alternatives=false max_dist=20 init_from=checkpoints/train_v2/train_state.pt steps=5000 out_dir=checkpoints/train_v3 export=odg/assets/nomad_sim_v3.pth
-#   v2: pad_start=false init_from='' steps=3500 out_dir=checkpoints/train_v2 export=odg/assets/nomad_sim_v2.pth (+ v3's dataset/explore/max_dist)
-#   v1: dataset=data/sim_dataset.npz recipe=eager pad_start=false init_from='' steps=4000 export=odg/assets/nomad_sim.pth (+ explore_alternatives=false max_dist=20)
-dataset: data/sim_dataset_v4.npz
-out_dir: checkpoints/train_v4
-export: odg/assets/nomad_sim_v4.pth
+# v5 (this file): v4's recipe on v5 data (runners/make_dataset.py --alt-goals 5 --alt-fov 270
+# --alt-goal-frames): 5 alternatives, one per 54-degree sector of +-135 degrees (v4: 3 of +-90: a label set
+# whose own spread, 0.25 m, lay under the 0.30 m gate), and each alternative's goal view, which half
+# the goal-conditioned samples take as goal with that alternative's label (goal_alternatives): one
+# view, several goals, several futures, so the goal image must be read (v4 ignored it: goal-masked it
+# passed 6/10 goal trials, goal-conditioned 4/10). Warm-started from v4's exported weights; exported
+# as nomad_sim_v5 until it passes runners/eval_policy.py's gates. Earlier checkpoints:
+#   v4: dataset=data/sim_dataset_v4.npz goal_alternatives=0 init_from=odg/assets/nomad_sim_v2.pth steps=8000 out_dir=checkpoints/train_v4 export=odg/assets/nomad_sim_v4.pth
+#   v3: dataset=data/sim_dataset_v2.npz explore_alternatives=false goal_alternatives=0 max_dist=20 init_from=checkpoints/train_v2/train_state.pt steps=5000 out_dir=checkpoints/train_v3 export=odg/assets/nomad_sim_v3.pth
+#   v2: pad_start=false init_from='' steps=3500 out_dir=checkpoints/train_v2 export=odg/assets/nomad_sim_v2.pth (+ v3's dataset/explore/goal_alternatives/max_dist)
+#   v1: dataset=data/sim_dataset.npz recipe=eager pad_start=false init_from='' steps=4000 export=odg/assets/nomad_sim.pth (+ explore_alternatives=false goal_alternatives=0 max_dist=20)
+dataset: data/sim_dataset_v5.npz
+out_dir: checkpoints/train_v5
+export: odg/assets/nomad_sim_v5.pth
 pad_start: true
-init_from: odg/assets/nomad_sim_v2.pth
+init_from: odg/assets/nomad_sim_v4.pth
 explore_alternatives: true
+goal_alternatives: 0.5
 max_dist: 40
 recipe: fast
 arch: {width_coefficient: 0.35, depth_coefficient: 0.35}
-steps: 8000      # v4 ran 8,000 (README: threads=2 max_minutes=110, 90 min on a quiet 2-core VM)
+steps: 6000      # v5 ran 6,000 (v4: 8,000 in 90 min at threads=2 on a quiet 2-core VM)
 batch_size: 32
 lr: 3.0e-4
 weight_decay: 0.01

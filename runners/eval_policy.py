@@ -14,7 +14,9 @@ a random free start, for ``--seconds`` of simulated time each:
 * multimodality: mean pairwise distance between the 8 sampled endpoints (m), per cycle;
 * goal-conditioned mode: a goal image taken 2-3 m ahead along a planned path in sparse rooms;
   success when the robot ends within 0.5 m of the goal's position (it stops at 0.3 m), and
-  "reached" when it passed within 0.5 m at any time.
+  "reached" when it passed within 0.5 m at any time. With ``--masked-goal-control`` the same
+  trials are driven again with the goal masked (exploration): a policy that reads its goal image
+  passes more of them goal-conditioned than masked (v4: 4/10 conditioned, 6/10 masked).
 
 Prints a table and writes ``policy_eval.json`` (with the quality gates of :data:`GATES` and
 whether each holds) and ``policy_eval.png`` to ``--out``.
@@ -164,7 +166,8 @@ def random_waypoints(layout, start, steps: int, seed: int, robot: RobotSpec, hol
     return _summary(st, traj)
 
 
-def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec) -> dict | None:
+def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec, use_goal: bool = True) -> dict | None:
+    """One goal trial; ``use_goal=False`` drives it with the goal masked (the control)."""
     rng = np.random.default_rng(seed)
     layout = generate_office(seed, split="val", density=0.05)
     start, grid, clear = _free_start(layout, rng)
@@ -194,7 +197,7 @@ def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec) ->
             ctx = frames[-4:]
             ctx = [ctx[0]] * (4 - len(ctx)) + ctx
             with torch.no_grad():
-                cond = encode(runner.model, transform_frames(ctx), goal_img)
+                cond = encode(runner.model, transform_frames(ctx), goal_img if use_goal else None)
             res = runner.sampler.sample(runner.model, cond, num_samples=runner.num_samples, generator=gen)
             wp = (res.positions[0, 2] * runner.metres_per_unit).numpy()
             v, w = pd_control(wp, dt=DT, max_v=robot.max_v, max_w=robot.max_w)
@@ -216,6 +219,8 @@ def main(argv=None) -> int:
     ap.add_argument("--goal-trials", type=int, default=10)
     ap.add_argument("--goal-seconds", type=float, default=40.0)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--masked-goal-control", action="store_true",
+                    help="also drive the goal trials with the goal masked (is the goal image used?)")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--out", default="outputs/policy_eval")
     a = ap.parse_args(argv)
@@ -246,6 +251,13 @@ def main(argv=None) -> int:
                 goals.append(res)
                 print(f"[eval_policy] goal trial {g + 1}/{a.goal_trials}: {res['start_dist_m']:.2f} m -> "
                       f"{res['final_dist_m']:.2f} m (best {res['best_dist_m']:.2f}) success={res['success']}", flush=True)
+        masked = []
+        for g in range(a.goal_trials if a.masked_goal_control else 0):
+            res = goal_reach(runner, 500 + a.seed + g, int(a.goal_seconds * RATE), robot, use_goal=False)
+            if res is not None:
+                masked.append(res)
+                print(f"[eval_policy] goal trial {g + 1}/{a.goal_trials}, goal masked: {res['start_dist_m']:.2f} m -> "
+                      f"{res['final_dist_m']:.2f} m (best {res['best_dist_m']:.2f})", flush=True)
         minutes = a.seconds / 60.0
         summ = {"rooms": a.rooms, "seconds": a.seconds, "checkpoint": a.checkpoint}
         for who in ("nomad", "random", "expert"):
@@ -266,10 +278,13 @@ def main(argv=None) -> int:
             "goal_mean_final_dist_m": float(np.mean([g["final_dist_m"] for g in goals])) if goals else float("nan"),
             "goal_mean_start_dist_m": float(np.mean([g["start_dist_m"] for g in goals])) if goals else float("nan"),
         })
+        if masked:
+            summ["goal_masked_reached_count"] = int(sum(g["best_dist_m"] <= 0.5 for g in masked))
         gates = check_gates(summ)
         out = Path(a.out)
         out.mkdir(parents=True, exist_ok=True)
-        (out / "policy_eval.json").write_text(json.dumps({"summary": summ, "gates": gates, "rooms": rows, "goals": goals}, indent=1))
+        (out / "policy_eval.json").write_text(json.dumps({"summary": summ, "gates": gates, "rooms": rows, "goals": goals,
+                                                             "goals_masked": masked}, indent=1))
         _plot(rows, out / "policy_eval.png")
         print("\n".join(f"{k:28s} {v:.3f}" if isinstance(v, float) else f"{k:28s} {v}" for k, v in summ.items()))
         for k, g in gates.items():

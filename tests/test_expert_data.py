@@ -183,7 +183,7 @@ def test_fast_recipe_keeps_the_loss_and_exports_plain_weights(room, tmp_path):
 @pytest.fixture(scope="module")
 def room_alt(room):
     _, cfg = room
-    return record_room_expert(7, replace(cfg, alt_goals=3))
+    return record_room_expert(7, replace(cfg, alt_goals=3, alt_goal_frames=True))
 
 
 def test_alternative_labels_keep_v2_data_and_fan_out_collision_free(room, room_alt):
@@ -244,3 +244,82 @@ def test_goal_masked_samples_draw_among_own_and_finite_alternatives():
                 counts[hit[0]] += 1
     total = sum(counts.values())
     assert all(abs(c / total - 1 / 3) < 0.05 for c in counts.values()), counts
+
+
+def test_alternative_goal_views_are_rendered_at_the_routes_ends(room, room_alt):
+    """v5 data: each re-plan renders the view at each alternative route's end (the goal image a
+    goal-conditioned sample gets), held with its index for the steps until the next re-plan, and
+    the route length left in steps; the step frames stay v2's."""
+    d, cfg = room
+    a = room_alt
+    gi, gs, gf = a["alt_goal_idx"], a["alt_goal_steps"], a["alt_goal_frames"]
+    assert gi.shape == gs.shape == (len(d["frames"]), 3) and gf.shape[1:] == (96, 96, 3)
+    assert gi.max() == len(gf) - 1 and gi.min() >= -1
+    assert np.isfinite(a["alt_labels"][gi >= 0]).all() and np.isfinite(gs[gi >= 0]).all()
+    assert len(np.unique(gi[gi >= 0])) == len(gf)  # every view belongs to some step
+    # a goal view is not the step's own view, and the views of one re-plan differ
+    first = np.flatnonzero((gi >= 0).all(1))[0]
+    views = gf[gi[first]].astype(int)
+    assert np.abs(views[0] - views[1]).mean() > 2 and np.abs(views[0] - a["frames"][first]).mean() > 2
+    # re-plans every alt_replan_every steps: one index per block of a trajectory's steps
+    tid = a["traj_ids"]
+    starts = np.flatnonzero(np.r_[True, tid[1:] != tid[:-1]])
+    step_in = np.arange(len(tid)) - np.repeat(starts, np.diff(np.r_[starts, len(tid)]))
+    same = (step_in % cfg.alt_replan_every != 0)
+    assert np.array_equal(gi[same], gi[np.flatnonzero(same) - 1])
+    # at a re-plan the goal lies 1.5-3 m away: the route is at least that long, at <= max_v per step
+    at = (step_in % cfg.alt_replan_every == 0)[:, None] & (gi >= 0)
+    step_m = ROBOT.max_v * DT
+    assert gs[at].min() >= (cfg.alt_range[0] - 0.1) / step_m
+    assert np.median(gs[at]) * cfg.speed_frac[0] * step_m < 2 * cfg.alt_range[1]
+
+
+def test_goal_conditioned_samples_take_alternative_goal_views():
+    """goal_alternatives = p: a share p of the goal-conditioned, non-negative samples with an
+    alternative take its goal view, its label and its route length as distance; goal-masked
+    samples are untouched (own labels here, explore_alternatives off)."""
+    n, rng = 60, np.random.default_rng(0)
+    frames = rng.integers(0, 255, (n, 96, 96, 3), dtype=np.uint8)
+    poses, tids = np.zeros((n, 3)), np.repeat([0, 1], n // 2)
+    own = np.zeros((n, 8, 2), np.float32)
+    own[..., 0] = np.arange(1, 9) * 0.05
+    alt = np.full((n, 3, 8, 2), np.nan, np.float32)
+    for k, side in ((0, -1.0), (2, 1.0)):
+        alt[:, k, :, 0] = np.arange(1, 9) * 0.05
+        alt[:, k, :, 1] = side * np.arange(1, 9) * 0.03
+    views = np.stack([np.full((96, 96, 3), 10 + 40 * k, np.uint8) for k in range(2)])
+    gidx = np.tile([0, -1, 1], (n, 1))  # alternative 1 has no route, hence no view
+    gidx[:5] = -1  # and the first steps none at all
+    gsteps = np.tile([33.4, np.nan, 57.0], (n, 1)).astype(np.float32)
+    spec = SampleSpec(goal_alternatives=1.0, max_dist=40)
+    with pytest.raises(ValueError, match="alt_goal_frames"):
+        TrajectoryDataset(frames, poses, tids, spec, labels=own, alt_labels=alt)
+    ds = TrajectoryDataset(frames, poses, tids, spec, labels=own, alt_labels=alt, alt_goal_frames=views,
+                           alt_goal_idx=gidx, alt_goal_steps=gsteps)
+    ref = {name: normalize_deltas(get_delta(lab.astype(np.float64) / spec.metres_per_unit))
+           for name, lab in (("own", own[0]), ("right", alt[0, 0]), ("left", alt[0, 2]))}
+    seen = {"right": 0, "left": 0}
+    for s in range(20):
+        b = ds.batch(np.arange(len(ds)), np.random.default_rng(s))
+        t = ds.index
+        for i in range(len(t)):
+            act, goal = b["actions"][i].numpy(), b["goal"][i].numpy()
+            hit = [name for name, r in ref.items() if np.allclose(act, r, atol=1e-5)]
+            assert len(hit) == 1
+            cond = b["goal_mask"][i] == 0 and b["action_mask"][i] == 1
+            if not cond or t[i] < 5:  # masked, negative, or no alternative view: as before
+                assert hit == ["own"]
+                continue
+            assert hit[0] in seen  # p = 1: always an alternative where one exists
+            seen[hit[0]] += 1
+            k = {"right": 0, "left": 1}[hit[0]]
+            assert (goal == views[k]).all()
+            assert float(b["distance"][i]) == {"right": 33.0, "left": 40.0}[hit[0]]  # rounded, clipped
+    assert abs(seen["right"] / sum(seen.values()) - 0.5) < 0.07, seen
+    half = TrajectoryDataset(frames, poses, tids, replace(spec, goal_alternatives=0.5), labels=own, alt_labels=alt,
+                             alt_goal_frames=views, alt_goal_idx=gidx, alt_goal_steps=gsteps)
+    b = half.batch(np.arange(len(half)), np.random.default_rng(1))
+    cond = ((b["goal_mask"] == 0) & (b["action_mask"] == 1)).numpy() & (half.index >= 5)
+    took = np.array([(b["goal"][i].numpy() == views[0]).all() or (b["goal"][i].numpy() == views[1]).all()
+                     for i in range(len(half))])
+    assert not took[~cond].any() and 0.25 < took[cond].mean() < 0.75

@@ -21,6 +21,14 @@ other goals) and ``explore_alternatives``, a goal-masked sample's label is drawn
 its own and its finite alternatives: with no goal, every route the expert could have taken from
 that view is a right answer, which is what NoMaD's undirected exploration mode models. A
 goal-conditioned sample keeps its own label (the goal frame lies on its own route).
+
+With ``alt_goal_frames`` (v5 data: each alternative's goal view, ``alt_goal_idx`` (N, K) into it,
+``alt_goal_steps`` (N, K) its route length in steps) and ``goal_alternatives = p``, a share p of the
+goal-conditioned samples that have one take an alternative as goal instead: its goal view as the
+goal image, its label as the action, its route length (clipped to ``max_dist``) as the distance.
+One view then comes with several goals, each with its own future, so the goal image is the only
+way to tell them apart: without these samples the own route's goal frame adds little that the
+context does not already say (v4: goal-masked, the goal trials pass 6/10; goal-conditioned 4/10).
 """
 
 from __future__ import annotations
@@ -43,6 +51,7 @@ class SampleSpec:
     metres_per_unit: float = 0.31 / 4.0  # max_v / rate, as NoMaD's deployment
     pad_start: bool = False  # samples at t < C with the first frame repeated as context
     explore_alternatives: bool = False  # goal-masked samples draw their label among own + alt_labels
+    goal_alternatives: float = 0.0  # share of goal-conditioned samples whose goal is an alternative's goal view
 
 
 class TrajectoryDataset:
@@ -50,14 +59,20 @@ class TrajectoryDataset:
 
     def __init__(self, frames: np.ndarray, poses: np.ndarray, traj_ids: np.ndarray, spec: SampleSpec = SampleSpec(),
                  trajectories: np.ndarray | None = None, labels: np.ndarray | None = None,
-                 alt_labels: np.ndarray | None = None):
+                 alt_labels: np.ndarray | None = None, alt_goal_frames: np.ndarray | None = None,
+                 alt_goal_idx: np.ndarray | None = None, alt_goal_steps: np.ndarray | None = None):
         self.frames, self.poses, self.traj_ids, self.spec = frames, poses.astype(np.float64), traj_ids, spec
         if labels is not None and labels.shape[1] < spec.horizon:
             raise ValueError(f"labels hold {labels.shape[1]} positions per step, the horizon is {spec.horizon}")
         if spec.explore_alternatives and (alt_labels is None or labels is None):
             raise ValueError("explore_alternatives needs labels and alt_labels (v4 data: make_dataset.py --alt-goals)")
+        if spec.goal_alternatives > 0 and (alt_goal_frames is None or alt_labels is None or labels is None):
+            raise ValueError("goal_alternatives needs labels, alt_labels and alt_goal_frames "
+                             "(v5 data: make_dataset.py --alt-goals K --alt-goal-frames)")
         self.labels = labels
-        self.alt_labels = alt_labels if spec.explore_alternatives else None
+        self.alt_labels = alt_labels if spec.explore_alternatives or spec.goal_alternatives > 0 else None
+        self.alt_goal_frames = alt_goal_frames if spec.goal_alternatives > 0 else None
+        self.alt_goal_idx, self.alt_goal_steps = alt_goal_idx, alt_goal_steps
         change = np.flatnonzero(np.diff(traj_ids)) + 1
         starts = np.concatenate([[0], change])
         ends = np.concatenate([change, [len(traj_ids)]])
@@ -109,21 +124,41 @@ class TrajectoryDataset:
         else:
             negative[:] = False
         goal_mask = (rng.random(len(t)) < goal_mask_prob).astype(np.int64)
+        goal = self.frames[goal_idx]
         alt = None
-        if self.alt_labels is not None:  # a goal-masked sample: own or a finite alternative, uniformly
+        if sp.explore_alternatives:  # a goal-masked sample: own or a finite alternative, uniformly
             ok = np.isfinite(self.alt_labels[t][:, :, :, 0]).all(-1)  # (B, K)
-            choice = np.floor(rng.random(len(t)) * (1 + ok.sum(1))).astype(int) - 1  # -1: own
-            order = np.argsort(~ok, axis=1, kind="stable")  # the finite alternatives first
-            alt = np.where(choice >= 0, order[np.arange(len(t)), np.maximum(choice, 0)], -1)
+            alt = _pick(ok, rng, own=True)
             alt[(goal_mask == 0) | negative] = -1
+        if self.alt_goal_frames is not None:  # a goal-conditioned sample: some take an alternative's goal
+            gi = self.alt_goal_idx[t]
+            ok = (gi >= 0) & np.isfinite(self.alt_labels[t][:, :, :, 0]).all(-1)
+            pick = _pick(ok, rng, own=False)
+            use = (goal_mask == 0) & ~negative & (pick >= 0) & (rng.random(len(t)) < sp.goal_alternatives)
+            if alt is None:
+                alt = np.full(len(t), -1)
+            r = np.flatnonzero(use)
+            alt[r] = pick[r]
+            goal[r] = self.alt_goal_frames[gi[r, pick[r]]]
+            dist[r] = np.minimum(np.rint(self.alt_goal_steps[t[r], pick[r]]), sp.max_dist).astype(dist.dtype)
         return {
             "obs": torch.from_numpy(np.ascontiguousarray(obs)),
-            "goal": torch.from_numpy(np.ascontiguousarray(self.frames[goal_idx])),
+            "goal": torch.from_numpy(np.ascontiguousarray(goal)),
             "actions": torch.from_numpy(self.actions(t, alt)),
             "distance": torch.from_numpy(dist.astype(np.float32)),
             "action_mask": torch.from_numpy((~negative).astype(np.float32)),
             "goal_mask": torch.from_numpy(goal_mask),
         }
+
+
+def _pick(ok: np.ndarray, rng: np.random.Generator, own: bool) -> np.ndarray:
+    """Per row of ``ok`` (B, K), a uniformly drawn column where ``ok`` holds, or -1: with ``own``
+    the row's own label is one more choice (-1), else -1 only where no column holds."""
+    n = ok.sum(1)
+    choice = np.floor(rng.random(len(ok)) * (n + own)).astype(int) - int(own)
+    order = np.argsort(~ok, axis=1, kind="stable")  # the valid columns first
+    out = order[np.arange(len(ok)), np.clip(choice, 0, ok.shape[1] - 1)]
+    return np.where((choice >= 0) & (n > 0), out, -1)
 
 
 def normalize_images(x: torch.Tensor) -> torch.Tensor:

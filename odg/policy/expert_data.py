@@ -69,6 +69,7 @@ class ExpertDataConfig:
     alt_replan_every: int = 4  # steps between re-plans of the alternative routes from the current pose
     alt_fov_deg: float = 180.0  # the alternatives' goals: one per equal sector of this fan about the heading
     alt_range: tuple[float, float] = (1.5, 3.0)  # m from the robot
+    alt_goal_frames: bool = False  # v5: also render each alternative's goal view (goal-conditioned samples)
 
 
 def _plan(grid, a, b):
@@ -177,6 +178,24 @@ def sector_goals(pose: np.ndarray, clear: np.ndarray, origin, res, rng: np.rando
     return out
 
 
+def _goal_view(world: World, path, goal_frames: list) -> int:
+    """Render the view at the end of ``path`` facing along its last segment (as the goal image
+    of ``runners/eval_policy.py``'s goal trials), append it to ``goal_frames``, return its index
+    (-1 for no path). The caller's next ``set_pose`` puts the robot back."""
+    if path is None or len(path) < 4:
+        return -1
+    d = path[-1] - path[-4]
+    world.set_pose(float(path[-1][0]), float(path[-1][1]), math.atan2(d[1], d[0]))
+    goal_frames.append(resize_frame(world.onboard_frame().rgb))
+    return len(goal_frames) - 1
+
+
+def _remaining(pose: np.ndarray, path: np.ndarray) -> float:
+    """Route length (m) from ``pose`` to the end of ``path``, via its closest point."""
+    i = int(np.argmin(np.linalg.norm(path - pose[:2], axis=1)))
+    return float(np.linalg.norm(path[i] - pose[:2]) + np.linalg.norm(np.diff(path[i:], axis=0), axis=1).sum())
+
+
 def _near_start(clear: np.ndarray, origin, res, rng, cfg: ExpertDataConfig) -> np.ndarray | None:
     """A pose close to an obstacle, heading within ±45° of the direction to it."""
     lo, hi = cfg.near_clearance
@@ -202,6 +221,7 @@ def record_room_expert(seed: int, cfg: ExpertDataConfig = ExpertDataConfig(), sp
     robot = RobotSpec()
     dt = 1.0 / cfg.rate_hz
     frames, poses, labels, tids, alts = [], [], [], [], []
+    goal_frames, goal_idx, goal_steps = [], [], []
     nan_label = np.full((cfg.horizon, 2), np.nan)
     tid = seed * 1000
     with World(layout, randomize_colors=rng, onboard=OnboardCameraSpec()) as world:
@@ -237,6 +257,7 @@ def record_room_expert(seed: int, cfg: ExpertDataConfig = ExpertDataConfig(), sp
                 pose = start.copy()
                 alt_rng = np.random.default_rng([seed, tid])  # its own stream: v2's draws stay as they were
                 alt_paths: list = [None] * cfg.alt_goals
+                alt_frame_of: list = [-1] * cfg.alt_goals
                 for step_i in range(cfg.max_steps_per_traj):
                     world.set_pose(*pose)
                     frames.append(resize_frame(world.onboard_frame().rgb))
@@ -247,9 +268,15 @@ def record_room_expert(seed: int, cfg: ExpertDataConfig = ExpertDataConfig(), sp
                         if step_i % cfg.alt_replan_every == 0:
                             alt_paths = [None if g is None else _plan(grid, pose[:2], g)
                                          for g in sector_goals(pose, clear, origin, res, alt_rng, cfg)]
+                            if cfg.alt_goal_frames:
+                                alt_frame_of = [_goal_view(world, p, goal_frames) for p in alt_paths]
                         alts.append([nan_label if p is None or len(p) < 2 else
                                      expert_rollout(pose, p, look, speed, robot, dt, cfg.horizon, cfg.substeps)
                                      for p in alt_paths])
+                        if cfg.alt_goal_frames:
+                            goal_idx.append(alt_frame_of)
+                            goal_steps.append([np.nan if p is None else _remaining(pose, p) / (speed * dt)
+                                               for p in alt_paths])
                     if np.linalg.norm(path[-1] - pose[:2]) < 0.15:
                         break
                     v, w = expert_command(pose, path, look, speed, robot, dt)
@@ -269,4 +296,8 @@ def record_room_expert(seed: int, cfg: ExpertDataConfig = ExpertDataConfig(), sp
     }
     if cfg.alt_goals:
         out["alt_labels"] = np.asarray(alts, dtype=np.float32).reshape(-1, cfg.alt_goals, cfg.horizon, 2)
+    if cfg.alt_goals and cfg.alt_goal_frames:
+        out["alt_goal_frames"] = np.stack(goal_frames) if goal_frames else np.zeros((0, 96, 96, 3), np.uint8)
+        out["alt_goal_idx"] = np.asarray(goal_idx, dtype=np.int64).reshape(-1, cfg.alt_goals)
+        out["alt_goal_steps"] = np.asarray(goal_steps, dtype=np.float32).reshape(-1, cfg.alt_goals)
     return out

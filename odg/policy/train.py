@@ -58,6 +58,7 @@ class TrainConfig:
     init_from: str = ""  # a train_state.pt, or an exported .pth, whose weights start a fresh run (warm start)
     max_dist: int = 20  # SampleSpec.max_dist: goal frames up to this many steps ahead
     explore_alternatives: bool = False  # SampleSpec.explore_alternatives (v4 data's alt_labels)
+    goal_alternatives: float = 0.0  # SampleSpec.goal_alternatives (v5 data's alt_goal_frames)
     recipe: str = "fast"  # fast | eager (the v1 checkpoint's: plain eager, NCHW, memory-efficient swish)
 
 
@@ -129,12 +130,15 @@ def train(cfg: TrainConfig, log=print) -> dict:
     data = np.load(cfg.dataset)
     frames, poses, tids = data["frames"], data["poses"], data["traj_ids"]
     labels = data["labels"] if "labels" in data.files else None  # expert (DART) labels
-    alt = data["alt_labels"] if cfg.explore_alternatives and "alt_labels" in data.files else None
+    use_alt = cfg.explore_alternatives or cfg.goal_alternatives > 0
+    alt = data["alt_labels"] if use_alt and "alt_labels" in data.files else None
+    goals = ({k: data[k] for k in ("alt_goal_frames", "alt_goal_idx", "alt_goal_steps")}
+             if cfg.goal_alternatives > 0 and "alt_goal_frames" in data.files else {})
     spec = SampleSpec(metres_per_unit=cfg.max_v / cfg.rate_hz, pad_start=cfg.pad_start, max_dist=cfg.max_dist,
-                      explore_alternatives=cfg.explore_alternatives)
+                      explore_alternatives=cfg.explore_alternatives, goal_alternatives=cfg.goal_alternatives)
     tr_ids, va_ids = _split(tids, cfg.val_fraction, cfg.seed)
-    train_ds = TrajectoryDataset(frames, poses, tids, spec, trajectories=tr_ids, labels=labels, alt_labels=alt)
-    val_ds = (TrajectoryDataset(frames, poses, tids, spec, trajectories=va_ids, labels=labels, alt_labels=alt)
+    train_ds = TrajectoryDataset(frames, poses, tids, spec, trajectories=tr_ids, labels=labels, alt_labels=alt, **goals)
+    val_ds = (TrajectoryDataset(frames, poses, tids, spec, trajectories=va_ids, labels=labels, alt_labels=alt, **goals)
               if len(va_ids) else None)
     log(f"[train] {len(train_ds)} train / {len(val_ds) if val_ds else 0} val samples from {len(frames)} frames")
 
