@@ -50,6 +50,16 @@ def tiny_checkpoint(tmp_path_factory) -> Path:
     return path
 
 
+def load_runner(name: str):
+    """Import ``runners/<name>.py`` as a module (the runners are scripts, not a package)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(f"runner_{name}", ROOT / "runners" / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
 def run_cli(args: list[str], cwd: Path = ROOT, timeout: float = 300):
     import subprocess
 

@@ -3,20 +3,18 @@ trials' masked control really drives with the goal masked (and the goal-conditio
 
 from __future__ import annotations
 
-import importlib.util
 from pathlib import Path
 
 import pytest
+
+from conftest import load_runner
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="module")
 def ep():
-    spec = importlib.util.spec_from_file_location("eval_policy", ROOT / "runners" / "eval_policy.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_runner("eval_policy")
 
 
 def test_gates_hold_only_on_the_right_side_of_each_threshold(ep):

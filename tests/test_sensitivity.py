@@ -3,7 +3,6 @@ hold the means of the records put in, on the right (w, eta) cell, per method."""
 
 from __future__ import annotations
 
-import importlib.util
 import itertools
 import json
 import os
@@ -14,7 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, load_runner
 
 WS, ETAS = (0.01, 0.05, 0.2), (0.25, 1.0, 4.0)
 METHODS = ("odg_full", "odg_noca")
@@ -63,13 +62,6 @@ def sweep(tmp_path):
     return d, pd.DataFrame(expected)
 
 
-def _load_runner():
-    spec = importlib.util.spec_from_file_location("sensitivity_runner", ROOT / "runners" / "sensitivity.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
 def test_sensitivity_csv_holds_the_cell_means(sweep):
     d, want = sweep
     r = subprocess.run([sys.executable, str(ROOT / "runners" / "sensitivity.py"), str(d)], capture_output=True,
@@ -101,7 +93,7 @@ def test_sensitivity_heatmaps_show_the_cell_means(sweep, monkeypatch):
     figs = []
     real_savefig = Figure.savefig
     monkeypatch.setattr(Figure, "savefig", lambda self, *a, **k: (figs.append(self), real_savefig(self, *a, **k))[1])
-    assert _load_runner().main([str(d)]) == 0
+    assert load_runner("sensitivity").main([str(d)]) == 0
     (fig,) = figs
     heat = [ax for ax in fig.axes if ax.images]
     assert len(heat) == len(METHODS) * 4

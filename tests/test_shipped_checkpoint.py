@@ -96,3 +96,20 @@ def test_the_v4_candidate_is_the_alternative_label_run():
     assert tc["explore_alternatives"] and tc["max_dist"] == 40 and tc["init_from"].endswith("nomad_sim_v2.pth")
     assert tc["dataset"].endswith("sim_dataset_v4.npz")
     load_nomad(v4.checkpoint)  # strict
+
+
+def test_the_v5_candidate_is_the_goal_view_run():
+    """policy=nomad_sim_v5 loads strictly and is what its sidecar says: 6,000 steps on the v5
+    data (5 alternatives with goal views; half the goal-conditioned samples take one), from v4."""
+    from hydra import compose, initialize_config_dir
+
+    import odg.config  # noqa: F401  (resolvers)
+
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        v5 = compose("config", overrides=["policy=nomad_sim_v5"]).policy
+    assert v5.checkpoint == str(ROOT / "odg" / "assets" / "nomad_sim_v5.pth") and v5.name == "nomad_sim_v5"
+    meta = read_sidecar(v5.checkpoint)
+    tc = meta["train_config"]
+    assert meta["trained_steps"] == 6000 and tc["goal_alternatives"] == 0.5 and tc["explore_alternatives"]
+    assert tc["dataset"].endswith("sim_dataset_v5.npz") and tc["init_from"].endswith("nomad_sim_v4.pth")
+    load_nomad(v5.checkpoint)  # strict
