@@ -259,7 +259,8 @@ def main(argv=None) -> int:
                 print(f"[eval_policy] goal trial {g + 1}/{a.goal_trials}, goal masked: {res['start_dist_m']:.2f} m -> "
                       f"{res['final_dist_m']:.2f} m (best {res['best_dist_m']:.2f})", flush=True)
         minutes = a.seconds / 60.0
-        summ = {"rooms": a.rooms, "seconds": a.seconds, "checkpoint": a.checkpoint}
+        # the torch thread count changes float reduction order, hence the closed-loop trajectories
+        summ = {"rooms": a.rooms, "seconds": a.seconds, "checkpoint": a.checkpoint, "threads": a.threads}
         for who in ("nomad", "random", "expert"):
             summ[f"{who}_collisions_per_min"] = float(np.mean([r[who]["collisions"] for r in rows]) / minutes)
             # share of control steps with any contact (the v1 README's figure, 0.42; the gate) and
