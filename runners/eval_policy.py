@@ -1,6 +1,7 @@
 """Is the policy good enough? Unguided exploration and goal reaching in unseen rooms.
 
-    python runners/eval_policy.py --rooms 20 --seconds 60 [--checkpoint PATH] [--out DIR]
+    python runners/eval_policy.py --rooms 20 --seconds 60 [--checkpoint PATH] [--out DIR] [--masked-goal-control]
+    python runners/eval_policy.py --resummarize docs/results/policy_eval_v5   # summary + gates from the archive
 
 On ``--rooms`` procedurally generated offices of the ``val`` split (never seen in training), from
 a random free start, for ``--seconds`` of simulated time each:
@@ -39,6 +40,7 @@ sys.path.insert(0, str(ROOT))
 
 from odg.cli import user_errors  # noqa: E402
 from odg.control.pd import pd_control  # noqa: E402
+from odg.errors import OdgError  # noqa: E402
 from odg.planning.global_planner import inflated_costmap, plan_path  # noqa: E402
 from odg.policy.checkpoint import load_nomad  # noqa: E402
 from odg.policy.datagen import sample_free_cell  # noqa: E402
@@ -223,8 +225,11 @@ def main(argv=None) -> int:
                     help="also drive the goal trials with the goal masked (is the goal image used?)")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--out", default="outputs/policy_eval")
+    ap.add_argument("--resummarize", metavar="DIR", help="only print the summary and gates of an archived run")
     a = ap.parse_args(argv)
     with user_errors():
+        if a.resummarize:
+            return resummarize(a.resummarize)
         torch.set_num_threads(a.threads)
         robot = RobotSpec()
         runner = PolicyRunner(load_nomad(a.checkpoint), max_v=robot.max_v, rate_hz=RATE)
@@ -244,52 +249,89 @@ def main(argv=None) -> int:
                   f" | random {b['collisions']} coll, {b['contact_time_s']:.1f} s, {b['distance_m']:.1f} m"
                   f" | expert {x['collisions']} coll, {x['contact_time_s']:.1f} s, {x['distance_m']:.1f} m"
                   f" ({time.time() - t0:.0f}s)", flush=True)
-        goals = []
-        for g in range(a.goal_trials):
-            res = goal_reach(runner, 500 + a.seed + g, int(a.goal_seconds * RATE), robot)
-            if res is not None:
-                goals.append(res)
-                print(f"[eval_policy] goal trial {g + 1}/{a.goal_trials}: {res['start_dist_m']:.2f} m -> "
-                      f"{res['final_dist_m']:.2f} m (best {res['best_dist_m']:.2f}) success={res['success']}", flush=True)
-        masked = []
-        for g in range(a.goal_trials if a.masked_goal_control else 0):
-            res = goal_reach(runner, 500 + a.seed + g, int(a.goal_seconds * RATE), robot, use_goal=False)
-            if res is not None:
-                masked.append(res)
-                print(f"[eval_policy] goal trial {g + 1}/{a.goal_trials}, goal masked: {res['start_dist_m']:.2f} m -> "
-                      f"{res['final_dist_m']:.2f} m (best {res['best_dist_m']:.2f})", flush=True)
-        minutes = a.seconds / 60.0
-        # the torch thread count changes float reduction order, hence the closed-loop trajectories
-        summ = {"rooms": a.rooms, "seconds": a.seconds, "checkpoint": a.checkpoint, "threads": a.threads}
-        for who in ("nomad", "random", "expert"):
-            summ[f"{who}_collisions_per_min"] = float(np.mean([r[who]["collisions"] for r in rows]) / minutes)
-            # share of control steps with any contact (the v1 README's figure, 0.42; the gate) and
-            # the time in contact per time driven (physics sub-steps; never larger)
-            summ[f"{who}_contact_fraction"] = float(np.mean([r[who]["contact_steps"] for r in rows]) / steps)
-            summ[f"{who}_contact_time_fraction"] = float(np.mean([r[who]["contact_time_s"] for r in rows]) / a.seconds)
-            summ[f"{who}_distance_per_min_m"] = float(np.mean([r[who]["distance_m"] for r in rows]) / minutes)
-        summ.update({
-            "nomad_endpoint_spread_m": float(np.mean([r["nomad"]["spread_m"] for r in rows])),
-            "goal_success_rate": float(np.mean([g["success"] for g in goals])) if goals else float("nan"),
-            # NoMaD stops at a goal by its topological graph, which a single goal image lacks: also
-            # report how often the robot passed within the success radius of the goal
-            "goal_reached_rate": float(np.mean([g["best_dist_m"] <= 0.5 for g in goals])) if goals else float("nan"),
-            "goal_reached_count": int(sum(g["best_dist_m"] <= 0.5 for g in goals)),
-            "goal_trials": len(goals),
-            "goal_mean_final_dist_m": float(np.mean([g["final_dist_m"] for g in goals])) if goals else float("nan"),
-            "goal_mean_start_dist_m": float(np.mean([g["start_dist_m"] for g in goals])) if goals else float("nan"),
-        })
-        if masked:
-            summ["goal_masked_reached_count"] = int(sum(g["best_dist_m"] <= 0.5 for g in masked))
+        goals = _goal_trials(runner, a, robot, use_goal=True)
+        masked = _goal_trials(runner, a, robot, use_goal=False) if a.masked_goal_control else []
+        summ = summarize(rows, goals, masked, seconds=a.seconds, checkpoint=a.checkpoint, threads=a.threads)
         gates = check_gates(summ)
         out = Path(a.out)
         out.mkdir(parents=True, exist_ok=True)
         (out / "policy_eval.json").write_text(json.dumps({"summary": summ, "gates": gates, "rooms": rows, "goals": goals,
                                                              "goals_masked": masked}, indent=1))
         _plot(rows, out / "policy_eval.png")
-        print("\n".join(f"{k:28s} {v:.3f}" if isinstance(v, float) else f"{k:28s} {v}" for k, v in summ.items()))
-        for k, g in gates.items():
-            print(f"gate {k} {g['op']} {g['threshold']}: {g['value']:.3f} {'holds' if g['holds'] else 'FAILS'}")
+        _print(summ, gates)
+    return 0
+
+
+def _goal_trials(runner: PolicyRunner, a, robot: RobotSpec, use_goal: bool) -> list[dict]:
+    """The ``--goal-trials`` goal trials (seeds 500 + seed + g), goal-conditioned or masked."""
+    out = []
+    for g in range(a.goal_trials):
+        res = goal_reach(runner, 500 + a.seed + g, int(a.goal_seconds * RATE), robot, use_goal=use_goal)
+        if res is not None:
+            out.append(res)
+            mode = "" if use_goal else ", goal masked"
+            print(f"[eval_policy] goal trial {g + 1}/{a.goal_trials}{mode}: {res['start_dist_m']:.2f} m -> "
+                  f"{res['final_dist_m']:.2f} m (best {res['best_dist_m']:.2f}) success={res['success']}", flush=True)
+    return out
+
+
+def summarize(rows: list[dict], goals: list[dict], masked: list[dict], seconds: float, checkpoint: str,
+              threads: int | None) -> dict:
+    """The summary (the gates' inputs) from the per-room and per-trial records."""
+    minutes, steps = seconds / 60.0, int(seconds * RATE)
+    # the torch thread count changes float reduction order, hence the closed-loop trajectories
+    summ = {"rooms": len(rows), "seconds": seconds, "checkpoint": checkpoint, "threads": threads}
+    for who in ("nomad", "random", "expert"):
+        summ[f"{who}_collisions_per_min"] = float(np.mean([r[who]["collisions"] for r in rows]) / minutes)
+        # share of control steps with any contact (the v1 README's figure, 0.42; the gate) and
+        # the time in contact per time driven (physics sub-steps; never larger)
+        summ[f"{who}_contact_fraction"] = float(np.mean([r[who]["contact_steps"] for r in rows]) / steps)
+        summ[f"{who}_contact_time_fraction"] = float(np.mean([r[who]["contact_time_s"] for r in rows]) / seconds)
+        summ[f"{who}_distance_per_min_m"] = float(np.mean([r[who]["distance_m"] for r in rows]) / minutes)
+    summ.update({
+        "nomad_endpoint_spread_m": float(np.mean([r["nomad"]["spread_m"] for r in rows])),
+        "goal_success_rate": float(np.mean([g["success"] for g in goals])) if goals else float("nan"),
+        # NoMaD stops at a goal by its topological graph, which a single goal image lacks: also
+        # report how often the robot passed within the success radius of the goal
+        "goal_reached_rate": float(np.mean([g["best_dist_m"] <= 0.5 for g in goals])) if goals else float("nan"),
+        "goal_reached_count": int(sum(g["best_dist_m"] <= 0.5 for g in goals)),
+        "goal_trials": len(goals),
+        "goal_mean_final_dist_m": float(np.mean([g["final_dist_m"] for g in goals])) if goals else float("nan"),
+        "goal_mean_start_dist_m": float(np.mean([g["start_dist_m"] for g in goals])) if goals else float("nan"),
+    })
+    if masked:
+        from scipy.stats import binomtest
+
+        summ["goal_masked_reached_count"] = int(sum(g["best_dist_m"] <= 0.5 for g in masked))
+        summ["goal_masked_mean_final_dist_m"] = float(np.mean([g["final_dist_m"] for g in masked]))
+        # paired by trial (the unit: one goal trial, the same seed in both modes): in how many did the
+        # goal-conditioned run end closer, and the exact two-sided sign test on the untied pairs
+        pairs = [(c["final_dist_m"], m["final_dist_m"]) for c, m in zip(goals, masked)]
+        closer = sum(c < m for c, m in pairs)
+        untied = sum(c != m for c, m in pairs)
+        summ["goal_closer_than_masked_count"] = closer
+        summ["goal_closer_than_masked_p"] = float(binomtest(closer, untied).pvalue) if untied else float("nan")
+    return summ
+
+
+def _print(summ: dict, gates: dict) -> None:
+    print("\n".join(f"{k:30s} {v:.3f}" if isinstance(v, float) else f"{k:30s} {v}" for k, v in summ.items()))
+    for k, g in gates.items():
+        print(f"gate {k} {g['op']} {g['threshold']}: {g['value']:.3f} {'holds' if g['holds'] else 'FAILS'}")
+
+
+def resummarize(path: str) -> int:
+    """Recompute and print the summary and gates of an archived ``policy_eval.json`` (or its folder)
+    from its stored records: the README's gate tables rebuild from the archive with this."""
+    p = Path(path)
+    d = json.loads((p / "policy_eval.json" if p.is_dir() else p).read_text())
+    old = d["summary"]
+    try:
+        summ = summarize(d["rooms"], d["goals"], d.get("goals_masked", []), seconds=old["seconds"],
+                         checkpoint=old["checkpoint"], threads=old.get("threads"))
+    except (KeyError, TypeError) as e:
+        raise OdgError(f"{path}: its records lack {e} (written by an older eval_policy.py)") from None
+    _print(summ, check_gates(summ))
     return 0
 
 

@@ -1,8 +1,10 @@
-"""runners/eval_policy.py: the gates read the summary as the issue states them, and the goal
-trials' masked control really drives with the goal masked (and the goal-conditioned trials not)."""
+"""runners/eval_policy.py: the gates read the summary as the issue states them, the summary is
+what the records say (and rebuilds from an archive), and the goal trials' masked control really
+drives with the goal masked (and the goal-conditioned trials not)."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -47,3 +49,32 @@ def test_goal_trial_control_masks_the_goal(ep, monkeypatch, use_goal):
     assert res is not None and 2.0 <= res["start_dist_m"] <= 3.0
     assert res["best_dist_m"] <= res["start_dist_m"] + 0.31 * 3 / ep.RATE + 1e-6  # 3 steps at <= max_v
     assert seen == [not use_goal] * 3
+
+
+def _room(collisions, contact_steps, contact_s, dist, spread=0.2):
+    return {"collisions": collisions, "contact_steps": contact_steps, "contact_time_s": contact_s,
+            "distance_m": dist, "spread_m": spread}
+
+
+def test_summary_and_paired_sign_test_from_the_records(ep, tmp_path, capsys):
+    """summarize: per-minute and per-step rates of the rooms, goal counts, and the masked control
+    paired by trial (exact sign test over untied pairs); --resummarize prints it from an archive."""
+    rows = [{"room": k, "nomad": _room(2, 24, 6.0, 15.0, 0.3 + 0.1 * k), "random": _room(4, 120, 30.0, 12.0),
+             "expert": _room(0, 0, 0.0, 18.0)} for k in range(2)]
+    trial = lambda best, final: {"start_dist_m": 2.5, "best_dist_m": best, "final_dist_m": final,  # noqa: E731
+                                 "success": final <= 0.5}
+    goals = [trial(0.3, 0.3), trial(0.4, 1.0), trial(0.9, 2.0), trial(1.0, 3.0), trial(0.2, 0.2), trial(2.0, 4.0)]
+    masked = [trial(0.6, 0.9), trial(0.3, 1.5), trial(1.2, 2.5), trial(0.9, 3.5), trial(0.8, 0.8), trial(1.0, 4.0)]
+    s = ep.summarize(rows, goals, masked, seconds=60.0, checkpoint="x.pth", threads=2)
+    assert s["nomad_collisions_per_min"] == 2.0 and s["nomad_contact_fraction"] == 24 / 240
+    assert s["nomad_contact_time_fraction"] == 0.1 and s["random_distance_per_min_m"] == 12.0
+    assert abs(s["nomad_endpoint_spread_m"] - 0.35) < 1e-12
+    assert s["goal_reached_count"] == 3 and s["goal_masked_reached_count"] == 1
+    assert s["goal_success_rate"] == 2 / 6 and abs(s["goal_masked_mean_final_dist_m"] - 2.2) < 1e-12
+    # 5 untied pairs (the last ties at 4.0 m), all 5 closer goal-conditioned: p = 2 / 2**5
+    assert s["goal_closer_than_masked_count"] == 5 and abs(s["goal_closer_than_masked_p"] - 0.0625) < 1e-12
+    (tmp_path / "policy_eval.json").write_text(json.dumps(
+        {"summary": {**s, "threads": None}, "rooms": rows, "goals": goals, "goals_masked": masked}))
+    assert ep.main(["--resummarize", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "goal_closer_than_masked_p      0.062" in out and "gate goal_reached_count >= 7: 3.000 FAILS" in out

@@ -63,19 +63,25 @@ def test_shipped_policy_explores_without_touching_anything(tmp_path):
     assert rec["contact_time_s"] / rec["sim_time_s"] < 0.05, rec["contact_time_s"]
 
 
-def test_named_policies_point_at_their_checkpoints():
-    """policy=nomad_sim_v1 stays pinned to the v1 weights (today's default); the v2 candidate
-    loads strictly and is the DART-data, fast-recipe run its sidecar says."""
+def _policy(name: str):
+    """conf/policy/<name>.yaml as composed into the run config, and its checkpoint's sidecar."""
     from hydra import compose, initialize_config_dir
 
     import odg.config  # noqa: F401  (resolvers)
 
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        v1 = compose("config", overrides=["policy=nomad_sim_v1"]).policy
-        v2 = compose("config", overrides=["policy=nomad_sim_v2"]).policy
-    assert v1.checkpoint == str(CKPT) and v1.name == "nomad_sim_v1"
+        pol = compose("config", overrides=[f"policy={name}"]).policy
+    assert pol.name == name
+    return pol, read_sidecar(pol.checkpoint)
+
+
+def test_named_policies_point_at_their_checkpoints():
+    """policy=nomad_sim_v1 stays pinned to the v1 weights (today's default); the v2 candidate
+    loads strictly and is the DART-data, fast-recipe run its sidecar says."""
+    v1, _ = _policy("nomad_sim_v1")
+    v2, meta = _policy("nomad_sim_v2")
+    assert v1.checkpoint == str(CKPT)
     assert v2.checkpoint == str(ROOT / "odg" / "assets" / "nomad_sim_v2.pth")
-    meta = read_sidecar(v2.checkpoint)
     assert meta["trained_steps"] == 3500 and meta["train_config"]["recipe"] == "fast"
     assert meta["train_config"]["dataset"].endswith("sim_dataset_v2.npz")
     load_nomad(v2.checkpoint)  # strict
@@ -84,15 +90,10 @@ def test_named_policies_point_at_their_checkpoints():
 def test_the_v4_candidate_is_the_alternative_label_run():
     """policy=nomad_sim_v4 loads strictly and is what its sidecar says: 8,000 steps on the v4
     labels (explore_alternatives, goal frames up to 40 steps), warm-started from v2's weights."""
-    from hydra import compose, initialize_config_dir
-
-    import odg.config  # noqa: F401  (resolvers)
-
-    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        v4 = compose("config", overrides=["policy=nomad_sim_v4"]).policy
-    assert v4.checkpoint == str(ROOT / "odg" / "assets" / "nomad_sim_v4.pth") and v4.name == "nomad_sim_v4"
-    tc = read_sidecar(v4.checkpoint)["train_config"]
-    assert read_sidecar(v4.checkpoint)["trained_steps"] == 8000
+    v4, meta = _policy("nomad_sim_v4")
+    assert v4.checkpoint == str(ROOT / "odg" / "assets" / "nomad_sim_v4.pth")
+    tc = meta["train_config"]
+    assert meta["trained_steps"] == 8000
     assert tc["explore_alternatives"] and tc["max_dist"] == 40 and tc["init_from"].endswith("nomad_sim_v2.pth")
     assert tc["dataset"].endswith("sim_dataset_v4.npz")
     load_nomad(v4.checkpoint)  # strict
@@ -101,14 +102,8 @@ def test_the_v4_candidate_is_the_alternative_label_run():
 def test_the_v5_candidate_is_the_goal_view_run():
     """policy=nomad_sim_v5 loads strictly and is what its sidecar says: 6,000 steps on the v5
     data (5 alternatives with goal views; half the goal-conditioned samples take one), from v4."""
-    from hydra import compose, initialize_config_dir
-
-    import odg.config  # noqa: F401  (resolvers)
-
-    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        v5 = compose("config", overrides=["policy=nomad_sim_v5"]).policy
-    assert v5.checkpoint == str(ROOT / "odg" / "assets" / "nomad_sim_v5.pth") and v5.name == "nomad_sim_v5"
-    meta = read_sidecar(v5.checkpoint)
+    v5, meta = _policy("nomad_sim_v5")
+    assert v5.checkpoint == str(ROOT / "odg" / "assets" / "nomad_sim_v5.pth")
     tc = meta["train_config"]
     assert meta["trained_steps"] == 6000 and tc["goal_alternatives"] == 0.5 and tc["explore_alternatives"]
     assert tc["dataset"].endswith("sim_dataset_v5.npz") and tc["init_from"].endswith("nomad_sim_v4.pth")
