@@ -288,3 +288,26 @@ def test_init_from_an_exported_checkpoint(tiny_dataset, tmp_path):
     with pytest.raises(Exception, match="not found"):
         train(TrainConfig(out_dir=str(tmp_path / "c"), export=str(tmp_path / "c.pth"), steps=1,
                           init_from=str(tmp_path / "missing.pth"), **base), **QUIET)
+
+
+def test_train_yaml_composes_into_a_train_config():
+    """conf/train.yaml (the shipped recipe) composes and every key is a TrainConfig field; the
+    earlier checkpoints' commands in its comments name only TrainConfig fields too, so each can be
+    replayed as written (a stray uncommented comment line once broke the file's YAML)."""
+    import dataclasses
+    import re
+    from pathlib import Path
+
+    from hydra import compose, initialize_config_dir
+    from omegaconf import OmegaConf
+
+    conf = Path(__file__).resolve().parents[1] / "conf"
+    with initialize_config_dir(config_dir=str(conf), version_base="1.3"):
+        cfg = compose("train")
+    c = TrainConfig(**{k: v for k, v in OmegaConf.to_container(cfg, resolve=True).items() if k != "hydra"})
+    assert c.dataset.endswith(".npz") and c.steps > 0 and c.batch_size == 32
+    fields = {f.name for f in dataclasses.fields(TrainConfig)}
+    replays = re.findall(r"^#\s+v\d+: (.+)$", (conf / "train.yaml").read_text(), flags=re.M)
+    assert len(replays) >= 4
+    keys = {k for line in replays for k in re.findall(r"(\w+)=", line)}
+    assert keys and keys <= fields, keys - fields
