@@ -108,3 +108,14 @@ def test_the_v5_candidate_is_the_goal_view_run():
     assert meta["trained_steps"] == 6000 and tc["goal_alternatives"] == 0.5 and tc["explore_alternatives"]
     assert tc["dataset"].endswith("sim_dataset_v5.npz") and tc["init_from"].endswith("nomad_sim_v4.pth")
     load_nomad(v5.checkpoint)  # strict
+
+
+def test_the_v6_candidate_is_the_larger_goal_share_run():
+    """policy=nomad_sim_v6 loads strictly and is what its sidecar says: 4,000 steps from v5's
+    weights with 0.7 of the goal-conditioned samples on an alternative's goal view."""
+    v6, meta = _policy("nomad_sim_v6")
+    assert v6.checkpoint == str(ROOT / "odg" / "assets" / "nomad_sim_v6.pth")
+    tc = meta["train_config"]
+    assert meta["trained_steps"] == 4000 and tc["goal_alternatives"] == 0.7 and tc["goal_mask_prob"] == 0.5
+    assert tc["dataset"].endswith("sim_dataset_v5.npz") and tc["init_from"].endswith("nomad_sim_v5.pth")
+    load_nomad(v6.checkpoint)  # strict
