@@ -180,17 +180,19 @@ def test_train_export_and_resume(tiny_dataset, tmp_path):
     assert read_sidecar(tmp_path / "sim.pth")["trained_steps"] == 3
 
 
-def test_resumed_training_equals_training_in_one_go(tiny_dataset, tmp_path):
+@pytest.mark.parametrize("aux", [0.0, 0.5])
+def test_resumed_training_equals_training_in_one_go(tiny_dataset, tmp_path, aux):
     """The documented resume (a wall-clock budget stops the run; rerunning the same command
     continues): 2 runs stopped by the budget after 1 step each, then one finishing the remaining
     3 steps == 5 steps in one go, bit for bit: model, EMA, optimiser (AdamW moments, step
-    counts), LR schedule, both RNGs, the exported weights and every logged loss."""
+    counts), LR schedule, both RNGs, the exported weights and every logged loss; with the goal
+    auxiliary head too (its weights are in the state)."""
     path, _ = tiny_dataset
 
     def cfg(name, **kw):
         return TrainConfig(dataset=str(path), out_dir=str(tmp_path / name), export=str(tmp_path / f"{name}.pth"),
                            arch=ARCH, steps=5, batch_size=4, save_every=100, val_every=100, warmup_steps=2,
-                           lr=1e-3, threads=1, **kw)
+                           lr=1e-3, threads=1, goal_aux_weight=aux, **kw)
 
     s = train(cfg("once"), **QUIET)
     assert s == {**s, "step": 5, "finished": True}
@@ -201,6 +203,7 @@ def test_resumed_training_equals_training_in_one_go(tiny_dataset, tmp_path):
     assert s["step"] == 5 and s["finished"]
 
     a, b = _state(tmp_path / "once"), _state(tmp_path / "resumed")
+    assert ("goal_aux_head" in a) == (aux > 0)
     for key in ("step", "model", "ema", "opt", "sched", "np_rng", "torch_rng"):
         _assert_tree_equal(a[key], b[key], key)
     assert [k for k in a if k != "config"] == [k for k in b if k != "config"]
@@ -311,3 +314,43 @@ def test_train_yaml_composes_into_a_train_config():
     assert len(replays) >= 4
     keys = {k for line in replays for k in re.findall(r"(\w+)=", line)}
     assert keys and keys <= fields, keys - fields
+
+
+def test_goal_aux_head_weighs_goal_conditioned_samples_only_and_stays_out_of_the_export(tiny_dataset, tmp_path):
+    """GoalAuxHead adds its loss on goal-conditioned samples with a label only: with every goal
+    masked the loss is the official one exactly; with goals it differs and its gradient reaches
+    the goal encoder. The export holds exactly the official keys (strict load)."""
+    from diffusers import DDPMScheduler
+
+    from odg.policy.checkpoint import load_state_dict_file
+    from odg.policy.nomad import build_nomad
+    from odg.policy.train import GoalAuxHead, _losses, prepare_model
+
+    path, _ = tiny_dataset
+    d = np.load(path)
+    ds = TrajectoryDataset(d["frames"], d["poses"], d["traj_ids"], SampleSpec(metres_per_unit=0.31 / 4))
+    torch.manual_seed(0)
+    model = prepare_model(build_nomad(**ARCH), "fast").eval()  # eval: no dropout draws between the calls
+    head = GoalAuxHead(model.vision_encoder.obs_encoding_size)
+    noise = DDPMScheduler(num_train_timesteps=10, beta_schedule="squaredcos_cap_v2", clip_sample=True,
+                          prediction_type="epsilon")
+    cfg = TrainConfig(goal_aux_weight=1.0)
+    rows = np.arange(8)
+
+    def loss(mask_prob, aux):
+        b = ds.batch(rows, np.random.default_rng(0), mask_prob)
+        return _losses(model, noise, b, cfg, torch.Generator().manual_seed(0), aux)[0]
+
+    assert loss(1.0, head).item() == loss(1.0, None).item()  # every goal masked: nothing to add
+    with_aux = loss(0.0, head)
+    assert with_aux.item() > loss(0.0, None).item()
+    model.zero_grad()
+    (with_aux - loss(0.0, None)).backward()
+    g = [p.grad for p in model.vision_encoder.goal_encoder.parameters() if p.grad is not None]
+    assert g and max(float(x.abs().max()) for x in g) > 0
+
+    train(TrainConfig(dataset=str(path), out_dir=str(tmp_path / "aux"), export=str(tmp_path / "aux.pth"), arch=ARCH,
+                      steps=1, batch_size=4, warmup_steps=1, threads=1, goal_aux_weight=0.5), **QUIET)
+    official = build_nomad(**ARCH).state_dict()
+    assert list(load_state_dict_file(tmp_path / "aux.pth")) == list(official)
+    load_nomad(tmp_path / "aux.pth")  # strict

@@ -60,6 +60,7 @@ class TrainConfig:
     explore_alternatives: bool = False  # SampleSpec.explore_alternatives (v4 data's alt_labels)
     goal_alternatives: float = 0.0  # SampleSpec.goal_alternatives (v5 data's alt_goal_frames)
     recipe: str = "fast"  # fast | eager (the v1 checkpoint's: plain eager, NCHW, memory-efficient swish)
+    goal_aux_weight: float = 0.0  # > 0: + this x GoalAuxHead's loss (training only; the export is unchanged)
 
 
 def prepare_model(model, recipe: str):
@@ -99,14 +100,33 @@ def _split(traj_ids: np.ndarray, val_fraction: float, seed: int) -> tuple[np.nda
     return np.sort(ids[n_val:]), np.sort(ids[:n_val])
 
 
-def _losses(model, noise_sched, batch, cfg: TrainConfig, gen: torch.Generator):
+class GoalAuxHead(torch.nn.Module):
+    """Training-only auxiliary head, beyond NoMaD: from the goal token (the goal encoder's output,
+    before the transformer) regress the normalised deltas of the label the sample is conditioned
+    on, so the goal encoder gets a direct gradient to encode where the goal lies. Not part of the
+    official state dict: exports stay strict-loadable and the deployed model is unchanged."""
+
+    def __init__(self, dim: int, horizon: int = 8, action_dim: int = 2):
+        super().__init__()
+        self.net = torch.nn.Linear(dim, horizon * action_dim)
+
+    def forward(self, token: torch.Tensor) -> torch.Tensor:
+        return self.net(token.reshape(token.shape[0], -1))
+
+
+def _losses(model, noise_sched, batch, cfg: TrainConfig, gen: torch.Generator, aux_head: GoalAuxHead | None = None):
     obs = normalize_images(batch["obs"])
     goal = normalize_images(batch["goal"])
     if cfg.recipe == "fast":
         obs = obs.contiguous(memory_format=torch.channels_last)
         goal = goal.contiguous(memory_format=torch.channels_last)
     goal_mask = batch["goal_mask"]
+    token: dict = {}
+    hook = (model.vision_encoder.compress_goal_enc.register_forward_hook(lambda m, i, o: token.update(g=o))
+            if aux_head is not None else None)
     cond = model("vision_encoder", obs_img=obs, goal_img=goal, input_goal_mask=goal_mask)
+    if hook is not None:
+        hook.remove()
     dist_pred = model("dist_pred_net", obsgoal_cond=cond).squeeze(-1)
     keep = (1 - goal_mask).float()
     dist_loss = ((dist_pred - batch["distance"]) ** 2 * keep).mean() / (1e-2 + keep.mean())
@@ -119,6 +139,10 @@ def _losses(model, noise_sched, batch, cfg: TrainConfig, gen: torch.Generator):
     per = F.mse_loss(eps, noise, reduction="none").mean(dim=(1, 2))
     diff_loss = (per * am).mean() / (1e-2 + am.mean())
     loss = cfg.alpha * dist_loss + (1 - cfg.alpha) * diff_loss
+    if aux_head is not None:  # goal-conditioned samples with a label (not negatives)
+        w = keep * am
+        per_aux = ((aux_head(token["g"]) - actions.reshape(actions.shape[0], -1)) ** 2).mean(1)
+        loss = loss + cfg.goal_aux_weight * (per_aux * w).mean() / (1e-2 + w.mean())
     return loss, dist_loss, diff_loss
 
 
@@ -145,7 +169,10 @@ def train(cfg: TrainConfig, log=print) -> dict:
     torch.manual_seed(cfg.seed)
     model = prepare_model(build_nomad(**cfg.arch), cfg.recipe)
     model.train()
-    opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+    aux_head = (GoalAuxHead(model.vision_encoder.obs_encoding_size, spec.horizon)
+                if cfg.goal_aux_weight > 0 else None)
+    params = list(model.parameters()) + (list(aux_head.parameters()) if aux_head is not None else [])
+    opt = torch.optim.AdamW(params, lr=cfg.lr, weight_decay=cfg.weight_decay)
     sched = get_scheduler("cosine", opt, num_warmup_steps=cfg.warmup_steps, num_training_steps=cfg.steps)
     ema = EMAModel(model.parameters(), power=cfg.ema_power)
     noise_sched = DDPMScheduler(num_train_timesteps=cfg.num_diffusion_iters, beta_schedule="squaredcos_cap_v2",
@@ -157,6 +184,8 @@ def train(cfg: TrainConfig, log=print) -> dict:
     if state_path.exists():
         st = torch.load(state_path, map_location="cpu", weights_only=False)
         model.load_state_dict(st["model"])
+        if aux_head is not None:
+            aux_head.load_state_dict(st["goal_aux_head"])
         opt.load_state_dict(st["opt"])
         sched.load_state_dict(st["sched"])
         ema.load_state_dict(st["ema"])
@@ -189,7 +218,8 @@ def train(cfg: TrainConfig, log=print) -> dict:
         tmp = state_path.with_suffix(".tmp")
         torch.save({"model": model.state_dict(), "opt": opt.state_dict(), "sched": sched.state_dict(),
                     "ema": ema.state_dict(), "np_rng": rng.bit_generator.state, "torch_rng": gen.get_state(),
-                    "torch_global_rng": torch.get_rng_state(), "step": step, "config": asdict(cfg)}, tmp)
+                    "torch_global_rng": torch.get_rng_state(), "step": step, "config": asdict(cfg),
+                    **({"goal_aux_head": aux_head.state_dict()} if aux_head is not None else {})}, tmp)
         tmp.replace(state_path)
 
     def val_loss() -> float:
@@ -214,7 +244,7 @@ def train(cfg: TrainConfig, log=print) -> dict:
     stopped_early = False
     while step < cfg.steps:
         b = train_ds.batch(rng.integers(0, len(train_ds), cfg.batch_size), rng, cfg.goal_mask_prob)
-        loss, dl, fl = _losses(model, noise_sched, b, cfg, gen)
+        loss, dl, fl = _losses(model, noise_sched, b, cfg, gen, aux_head)
         opt.zero_grad(set_to_none=True)
         loss.backward()
         opt.step()
