@@ -2,7 +2,7 @@
 
 At a view with several alternative routes (v5 data: each with its goal view, its label), condition
 the policy on each alternative's goal view in turn and on a masked goal, and ask of the mean of
-its sample endpoints (Eq. 1's a_t, last waypoint, metres) which alternative's label endpoint it
+its sample endpoints (the last sampled waypoint p_T, metres) which alternative's label endpoint it
 lies nearest. A policy that reads its goal picks the conditioned alternative far above chance
 (1 / number of alternatives); a masked goal picks it at chance by construction. This isolates the
 goal encoder from closed-loop noise, which the 10 goal trials of ``runners/eval_policy.py`` carry
