@@ -40,7 +40,7 @@ def main(argv=None) -> int:
         from odg.policy.dataset import SampleSpec, TrajectoryDataset
         from odg.policy.goal_probe import probe_view, summarize_probe
         from odg.policy.sampler import DiffusionSampler
-        from odg.policy.train import _split
+        from odg.policy.train import TrainConfig, _split
 
         torch.set_num_threads(a.threads)
         if not Path(a.dataset).exists():
@@ -49,9 +49,11 @@ def main(argv=None) -> int:
         if "alt_goal_frames" not in data.files:
             raise OdgError(f"{a.dataset} has no alternative goal views (v5 data: make_dataset.py --alt-goal-frames)")
         tids = data["traj_ids"]
-        # the validation trajectories of conf/train.yaml's split (val_fraction 0.05, seed 0)
-        _, val_ids = _split(tids, 0.05, 0)
-        spec = SampleSpec(metres_per_unit=0.31 / 4.0, pad_start=True, goal_alternatives=1.0)
+        # the validation trajectories of the training split (conf/train.yaml keeps these defaults:
+        # val_fraction 0.05, seed 0), the same for every probed checkpoint
+        tc = TrainConfig()
+        _, val_ids = _split(tids, tc.val_fraction, tc.seed)
+        spec = SampleSpec(pad_start=True, goal_alternatives=1.0)  # metres_per_unit: max_v / rate, as trained
         ds = TrajectoryDataset(data["frames"], data["poses"], tids, spec, trajectories=val_ids, labels=data["labels"],
                                alt_labels=data["alt_labels"], alt_goal_frames=data["alt_goal_frames"],
                                alt_goal_idx=data["alt_goal_idx"], alt_goal_steps=data["alt_goal_steps"])
@@ -68,6 +70,8 @@ def main(argv=None) -> int:
                 if rec:
                     records += rec
                     views += 1
+                    if views % 50 == 0:
+                        print(f"[probe_goal] {Path(ckpt).name}: {views}/{a.views} views", flush=True)
                 if views >= a.views:
                     break
             summ = {"checkpoint": ckpt, "dataset": a.dataset, "threads": a.threads, **summarize_probe(records)}

@@ -106,13 +106,19 @@ class TrajectoryDataset:
         pos = np.stack([c * dx + s * dy, -s * dx + c * dy], -1) / mpu
         return normalize_deltas(get_delta(pos)).astype(np.float32)
 
+    def context(self, rows: np.ndarray) -> np.ndarray:
+        """The context frames (B, C+1, 96, 96, 3) uint8 of dataset rows ``rows``, oldest first; the
+        trajectory's first frame repeats where the context would reach before it."""
+        t, k = self.index[rows], self.owner[rows]
+        ctx = np.maximum(t[:, None] + np.arange(-self.spec.context_size, 1)[None], self.starts[k][:, None])
+        return self.frames[ctx]
+
     def batch(self, rows: np.ndarray, rng: np.random.Generator, goal_mask_prob: float = 0.5) -> dict[str, torch.Tensor]:
         """A training batch for dataset rows ``rows`` (uint8 images; see :func:`normalize_images`)."""
         sp = self.spec
         t = self.index[rows]
         k = self.owner[rows]
-        ctx = np.maximum(t[:, None] + np.arange(-sp.context_size, 1)[None], self.starts[k][:, None])
-        obs = self.frames[ctx]  # (B, C+1, 96, 96, 3)
+        obs = self.context(rows)
         end = self.ends[k] - 1
         dist = np.minimum(rng.integers(0, sp.max_dist + 1, len(t)), end - t)
         goal_idx = t + dist

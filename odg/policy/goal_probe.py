@@ -50,8 +50,7 @@ def probe_view(model: torch.nn.Module, sampler: DiffusionSampler, ds: Trajectory
     ok = np.flatnonzero((gi >= 0) & np.isfinite(ds.alt_labels[t, :, : sp.horizon, 0]).all(-1))
     if len(ok) < 2:
         return []
-    ctx = np.maximum(t + np.arange(-sp.context_size, 1), ds.starts[ds.owner[k]])  # as TrajectoryDataset.batch
-    obs = normalize_images(torch.from_numpy(np.ascontiguousarray(ds.frames[ctx][None])))
+    obs = normalize_images(torch.from_numpy(np.ascontiguousarray(ds.context(np.array([k])))))
 
     goals = normalize_images(torch.from_numpy(np.ascontiguousarray(ds.alt_goal_frames[gi[ok]])))
     with torch.no_grad():  # one batch: each alternative's goal view, then the masked goal
