@@ -1,11 +1,13 @@
 """Does a checkpoint read its goal image? The open-loop probe of :mod:`odg.policy.goal_probe`.
 
     python runners/probe_goal.py --checkpoint odg/assets/nomad_sim_v5.pth [more ...] [--views 150] [--out DIR]
+    python runners/probe_goal.py --resummarize docs/results/goal_probe   # the summaries, from the archived records
 
 On views drawn from the validation trajectories of the v5 data (conf/train.yaml's split, never
 trained on): hit rate of the conditioned alternative with the goal image and with it masked,
 chance, and the exact sign test over views; every checkpoint sees the same views and the same
 noise. Writes ``goal_probe.json`` (per checkpoint path, a summary and the records) to ``--out``.
+150 views (~600 view-alternative pairs) take ~2.5 min per checkpoint on 2 cores.
 """
 
 from __future__ import annotations
@@ -26,6 +28,25 @@ from odg.cli import user_errors  # noqa: E402
 from odg.errors import OdgError  # noqa: E402
 
 
+def _print(summ: dict) -> None:
+    print("\n".join(f"{k:22s} {v:.3f}" if isinstance(v, float) else f"{k:22s} {v}" for k, v in summ.items()), flush=True)
+
+
+def resummarize(path: str) -> int:
+    """Recompute and print each checkpoint's summary of an archived ``goal_probe.json`` (or its
+    folder) from its stored records: the README's probe table rebuilds with this."""
+    from odg.policy.goal_probe import ProbeRecord, summarize_probe
+
+    p = Path(path)
+    p = p / "goal_probe.json" if p.is_dir() else p
+    if not p.exists():
+        raise OdgError(f"{p} not found")
+    for ckpt, entry in json.loads(p.read_text()).items():
+        head = {k: entry["summary"][k] for k in ("checkpoint", "dataset", "threads")}
+        _print({**head, **summarize_probe([ProbeRecord(**r) for r in entry["records"]])})
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--checkpoint", nargs="+", default=[str(ROOT / "odg/assets/nomad_sim_v5.pth")])
@@ -34,8 +55,11 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--out", default="outputs/goal_probe")
+    ap.add_argument("--resummarize", metavar="DIR", help="only print the summaries of an archived goal_probe.json")
     a = ap.parse_args(argv)
     with user_errors():
+        if a.resummarize:
+            return resummarize(a.resummarize)
         from odg.policy.checkpoint import load_nomad, read_sidecar
         from odg.policy.dataset import SampleSpec, TrajectoryDataset
         from odg.policy.goal_probe import probe_view, summarize_probe
@@ -75,8 +99,7 @@ def main(argv=None) -> int:
                 if views >= a.views:
                     break
             summ = {"checkpoint": ckpt, "dataset": a.dataset, "threads": a.threads, **summarize_probe(records)}
-            print("\n".join(f"{k:22s} {v:.3f}" if isinstance(v, float) else f"{k:22s} {v}" for k, v in summ.items()),
-                  flush=True)
+            _print(summ)
             report[ckpt] = {"summary": summ, "records": [asdict(r) for r in records]}
         out = Path(a.out)
         out.mkdir(parents=True, exist_ok=True)

@@ -140,6 +140,16 @@ def test_probe_runner_gives_every_checkpoint_the_same_views_and_noise(tiny_check
     val_rows = set(np.flatnonzero(np.isin(np.repeat([0, 1], 20), val)).tolist())
     assert {r["row"] for r in a["records"]} <= val_rows
 
+    # --resummarize rebuilds each summary from the archived records alone
+    import contextlib
+    import io
+
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        assert load_runner("probe_goal").main(["--resummarize", str(tmp_path / "out")]) == 0
+    assert buf.getvalue().count(f"views                  {a['summary']['views']}") == 2
+    assert f"sign_test_p            {a['summary']['sign_test_p']:.3f}" in buf.getvalue()
+
 
 def test_probe_runner_needs_goal_views(tiny_checkpoint, tmp_path):
     from conftest import run_cli
