@@ -354,3 +354,25 @@ def test_goal_aux_head_weighs_goal_conditioned_samples_only_and_stays_out_of_the
     official = build_nomad(**ARCH).state_dict()
     assert list(load_state_dict_file(tmp_path / "aux.pth")) == list(official)
     load_nomad(tmp_path / "aux.pth")  # strict
+
+
+def test_freeze_goal_encoder_keeps_the_goal_token_and_trains_the_rest(tiny_dataset, tmp_path):
+    """freeze_goal_encoder: after training from an exported checkpoint, the goal encoder and its
+    compression hold the start weights exactly (EMA and export too), everything else moved."""
+    from odg.policy.checkpoint import load_state_dict_file
+
+    path, _ = tiny_dataset
+    base = dict(dataset=str(path), arch=ARCH, batch_size=4, save_every=100, val_every=1, warmup_steps=1,
+                threads=1, lr=1e-3)
+    train(TrainConfig(out_dir=str(tmp_path / "a"), export=str(tmp_path / "a.pth"), steps=1, **base), **QUIET)
+    train(TrainConfig(out_dir=str(tmp_path / "b"), export=str(tmp_path / "b.pth"), steps=3, init_from=str(tmp_path / "a.pth"),
+                      freeze_goal_encoder=True, **base), **QUIET)
+    src, out = load_state_dict_file(tmp_path / "a.pth"), load_state_dict_file(tmp_path / "b.pth")
+    goal = [k for k in src if k.startswith(("vision_encoder.goal_encoder.", "vision_encoder.compress_goal_enc."))]
+    assert goal and all(torch.equal(src[k], out[k]) for k in goal)
+    moved = [k for k in src if k not in goal and src[k].is_floating_point() and not torch.equal(src[k], out[k])]
+    assert any(k.startswith("noise_pred_net.") for k in moved) and any(k.startswith("vision_encoder.obs_encoder.")
+                                                                        for k in moved)
+    opt = _state(tmp_path / "b")["opt"]
+    names = [k for k, _ in load_nomad(tmp_path / "a.pth").named_parameters()]
+    assert len(opt["param_groups"][0]["params"]) == sum(k not in goal for k in names)  # the frozen ones are not in it

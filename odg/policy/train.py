@@ -7,6 +7,10 @@ diffusion head (rows whose goal is not a negative), alpha = 1e-4; goal masked wi
 (model, EMA, optimiser, schedule, step, RNG) is saved every ``save_every`` steps and at the
 wall-clock budget, and a rerun continues from it, bit-identical to training in one go (the global
 torch RNG, which draws the dropout and drop-connect masks, is part of the saved state).
+
+Beyond NoMaD, both off by default: ``goal_aux_weight`` (a training-only head on the goal token)
+and ``freeze_goal_encoder`` (the goal token's modules keep ``init_from``'s weights, e.g. those
+that :mod:`odg.policy.goal_pose` pretrained on goal poses, while the rest learns to use them).
 """
 
 from __future__ import annotations
@@ -61,6 +65,7 @@ class TrainConfig:
     goal_alternatives: float = 0.0  # SampleSpec.goal_alternatives (v5 data's alt_goal_frames)
     recipe: str = "fast"  # fast | eager (the v1 checkpoint's: plain eager, NCHW, memory-efficient swish)
     goal_aux_weight: float = 0.0  # > 0: + this x GoalAuxHead's loss (training only; the export is unchanged)
+    freeze_goal_encoder: bool = False  # goal encoder + compress_goal_enc fixed (and in eval mode): a pretrained goal token stays
 
 
 def prepare_model(model, recipe: str):
@@ -90,6 +95,18 @@ def prepare_model(model, recipe: str):
                     mod.padding = (top, left)
                     mod.static_padding = torch.nn.Identity()
     return model.to(memory_format=torch.channels_last)
+
+
+def _goal_modules(model) -> list[torch.nn.Module]:
+    """The modules that make the goal token: the obs+goal EfficientNet and its compression."""
+    return [model.vision_encoder.goal_encoder, model.vision_encoder.compress_goal_enc]
+
+
+def _train_mode(model, frozen: list[torch.nn.Module]) -> None:
+    """Training mode, except the ``frozen`` modules (no dropout or drop-connect on a fixed encoder)."""
+    model.train()
+    for m in frozen:
+        m.eval()
 
 
 def _split(traj_ids: np.ndarray, val_fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -168,10 +185,14 @@ def train(cfg: TrainConfig, log=print) -> dict:
 
     torch.manual_seed(cfg.seed)
     model = prepare_model(build_nomad(**cfg.arch), cfg.recipe)
-    model.train()
+    frozen = _goal_modules(model) if cfg.freeze_goal_encoder else []
+    for p in (p for m in frozen for p in m.parameters()):
+        p.requires_grad_(False)
+    _train_mode(model, frozen)
     aux_head = (GoalAuxHead(model.vision_encoder.obs_encoding_size, spec.horizon)
                 if cfg.goal_aux_weight > 0 else None)
-    params = list(model.parameters()) + (list(aux_head.parameters()) if aux_head is not None else [])
+    params = ([p for p in model.parameters() if p.requires_grad]
+              + (list(aux_head.parameters()) if aux_head is not None else []))
     opt = torch.optim.AdamW(params, lr=cfg.lr, weight_decay=cfg.weight_decay)
     sched = get_scheduler("cosine", opt, num_warmup_steps=cfg.warmup_steps, num_training_steps=cfg.steps)
     ema = EMAModel(model.parameters(), power=cfg.ema_power)
@@ -235,7 +256,7 @@ def train(cfg: TrainConfig, log=print) -> dict:
             for _ in range(4):
                 b = val_ds.batch(vr.integers(0, len(val_ds), cfg.batch_size), vr, cfg.goal_mask_prob)
                 tot.append(float(_losses(model, noise_sched, b, cfg, vg)[2]))
-        model.train()
+        _train_mode(model, frozen)
         ema.restore(model.parameters())
         return float(np.mean(tot))
 

@@ -1,0 +1,235 @@
+"""Goal-pose pretraining of the goal encoder (beyond NoMaD): a goal representation that 2 CPU
+cores can train.
+
+NoMaD's goal token (``compress_goal_enc`` of the EfficientNet over cat(current frame, goal image))
+learns where the goal lies only through the diffusion loss; on our budget it never does (the goal
+probe of :mod:`odg.policy.goal_probe` finds every checkpoint at chance). Here the goal encoder is
+trained alone, on a direct target: the goal frame's pose in the robot frame of the current view
+(x, y over ``POSE_SCALE_M``, cos and sin of the relative heading), for the recorded frame ``d``
+steps ahead on the own trajectory (0 <= d <= ``max_dist``), whose pose the data holds. The rest of
+the network keeps its weights, so the export is a full official-format NoMaD state dict that a
+fine-tune (``runners/train_policy.py init_from=...``) starts from. ``freeze_encoder`` trains the
+head only: a linear probe of what an existing checkpoint's goal token already says.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from odg.policy.dataset import SampleSpec, TrajectoryDataset, normalize_images
+
+POSE_SCALE_M = 2.0  # x, y targets in units of 2 m (the goals lie 0-2.7 m ahead)
+
+
+def relative_pose(poses: np.ndarray, t: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """Pose (B, 3) of ``poses[g]`` in the robot frame of ``poses[t]``: x ahead, y left (m), and
+    the heading difference wrapped to (-pi, pi]."""
+    x0, y0, th = poses[t, 0], poses[t, 1], poses[t, 2]
+    dx, dy = poses[g, 0] - x0, poses[g, 1] - y0
+    c, s = np.cos(th), np.sin(th)
+    dth = np.angle(np.exp(1j * (poses[g, 2] - th)))
+    return np.stack([c * dx + s * dy, -s * dx + c * dy, dth], -1)
+
+
+def pose_targets(rel: np.ndarray) -> np.ndarray:
+    """The regression target (B, 4) of a relative pose: x / s, y / s, cos dth, sin dth."""
+    return np.stack([rel[:, 0] / POSE_SCALE_M, rel[:, 1] / POSE_SCALE_M, np.cos(rel[:, 2]), np.sin(rel[:, 2])],
+                    -1).astype(np.float32)
+
+
+def pose_batch(ds: TrajectoryDataset, rows: np.ndarray, rng: np.random.Generator, max_dist: int) -> dict:
+    """Current frames, goal frames 0..``max_dist`` steps ahead on the own trajectory, and the goal
+    frames' relative poses (``rel``, metres/radians) and targets."""
+    t, k = ds.index[rows], ds.owner[rows]
+    d = np.minimum(rng.integers(0, max_dist + 1, len(t)), ds.ends[k] - 1 - t)
+    g = t + d
+    rel = relative_pose(ds.poses, t, g)
+    return {"current": torch.from_numpy(np.ascontiguousarray(ds.frames[t])),
+            "goal": torch.from_numpy(np.ascontiguousarray(ds.frames[g])),
+            "rel": rel, "target": torch.from_numpy(pose_targets(rel))}
+
+
+class GoalPoseHead(torch.nn.Module):
+    """Goal token (B, D) -> predicted pose target (B, 4). Training only; not exported."""
+
+    def __init__(self, dim: int):
+        super().__init__()
+        self.net = torch.nn.Linear(dim, 4)
+
+    def forward(self, token: torch.Tensor) -> torch.Tensor:
+        return self.net(token)
+
+
+def goal_tokens(model, current: torch.Tensor, goal: torch.Tensor, channels_last: bool = False) -> torch.Tensor:
+    """The NoMaD goal token (B, D) of uint8 current frames and goal frames (B, H, W, 3)."""
+    cur, gl = normalize_images(current), normalize_images(goal)
+    if channels_last:
+        cur, gl = cur.contiguous(memory_format=torch.channels_last), gl.contiguous(memory_format=torch.channels_last)
+    return model.vision_encoder.encode_obsgoal(cur, gl).squeeze(1)
+
+
+def r2_scores(pred: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Per-column coefficient of determination 1 - SSE / SST (1 = perfect, 0 = the column mean)."""
+    sse = ((pred - target) ** 2).sum(0)
+    sst = ((target - target.mean(0)) ** 2).sum(0)
+    return 1.0 - sse / np.maximum(sst, 1e-12)
+
+
+@dataclass
+class GoalPretrainConfig:
+    dataset: str = "data/sim_dataset_v5.npz"
+    init_from: str = "odg/assets/nomad_sim_v5.pth"
+    out_dir: str = "checkpoints/goal_pose"
+    export: str = "checkpoints/goal_pose/nomad_goal_pose.pth"
+    freeze_encoder: bool = False  # True: train the head only (a linear probe of init_from's goal token)
+    steps: int = 3000
+    batch_size: int = 64
+    lr: float = 1e-3
+    weight_decay: float = 1e-2
+    warmup_steps: int = 100
+    max_dist: int = 40
+    val_every: int = 250
+    val_batches: int = 8
+    max_minutes: float = 0.0
+    seed: int = 0
+    threads: int = 2
+    val_fraction: float = 0.05  # the training split's (TrainConfig's): validation trajectories never trained on
+
+
+def evaluate(model, head: GoalPoseHead, ds: TrajectoryDataset, cfg: GoalPretrainConfig, channels_last: bool) -> dict:
+    """Validation R² per target column and the median position error (m), on fixed draws."""
+    vr = np.random.default_rng(12345)
+    preds, tgts, rels = [], [], []
+    model.eval()
+    with torch.no_grad():
+        for _ in range(cfg.val_batches):
+            b = pose_batch(ds, vr.integers(0, len(ds), cfg.batch_size), vr, cfg.max_dist)
+            preds.append(head(goal_tokens(model, b["current"], b["goal"], channels_last)).numpy())
+            tgts.append(b["target"].numpy())
+            rels.append(b["rel"])
+    model.train()
+    p, y, rel = np.concatenate(preds), np.concatenate(tgts), np.concatenate(rels)
+    r2 = r2_scores(p, y)
+    err = np.linalg.norm((p[:, :2] - y[:, :2]) * POSE_SCALE_M, axis=1)
+    base = np.linalg.norm((y[:, :2] - y[:, :2].mean(0)) * POSE_SCALE_M, axis=1)
+    return {"r2_x": float(r2[0]), "r2_y": float(r2[1]), "r2_cos": float(r2[2]), "r2_sin": float(r2[3]),
+            "median_pos_err_m": float(np.median(err)), "median_pos_err_mean_predictor_m": float(np.median(base)),
+            "median_goal_dist_m": float(np.median(np.linalg.norm(rel[:, :2], axis=1))), "samples": int(len(p))}
+
+
+def pretrain(cfg: GoalPretrainConfig, log=print) -> dict:
+    """Train the goal encoder (or, frozen, the head) on goal poses; resumable; exports the full model."""
+    from diffusers.optimization import get_scheduler
+    from tqdm import tqdm
+
+    from odg.policy.checkpoint import load_into, load_state_dict_file, read_sidecar, save_nomad
+    from odg.policy.nomad import build_nomad
+    from odg.policy.train import _split, prepare_model
+
+    torch.set_num_threads(cfg.threads)
+    out = Path(cfg.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    data = np.load(cfg.dataset)
+    tids = data["traj_ids"]
+    tr_ids, va_ids = _split(tids, cfg.val_fraction, cfg.seed)
+    spec = SampleSpec(pad_start=True)
+    train_ds = TrajectoryDataset(data["frames"], data["poses"], tids, spec, trajectories=tr_ids)
+    val_ds = TrajectoryDataset(data["frames"], data["poses"], tids, spec, trajectories=va_ids)
+    log(f"[goal_pose] {len(train_ds)} train / {len(val_ds)} val views from {cfg.dataset}")
+
+    meta = read_sidecar(cfg.init_from) or {}
+    arch = meta.get("train_config", {}).get("arch", {"width_coefficient": 0.35, "depth_coefficient": 0.35})
+    torch.manual_seed(cfg.seed)
+    model = prepare_model(build_nomad(**arch), "fast")
+    load_into(model, load_state_dict_file(cfg.init_from), cfg.init_from)
+    head = GoalPoseHead(model.vision_encoder.obs_encoding_size)
+    enc = [model.vision_encoder.goal_encoder, model.vision_encoder.compress_goal_enc]
+    for p in model.parameters():
+        p.requires_grad_(False)
+    params = list(head.parameters())
+    if not cfg.freeze_encoder:
+        params += [p for m in enc for p in m.parameters()]
+        for p in params:
+            p.requires_grad_(True)
+    model.train()
+    opt = torch.optim.AdamW(params, lr=cfg.lr, weight_decay=cfg.weight_decay)
+    sched = get_scheduler("cosine", opt, num_warmup_steps=cfg.warmup_steps, num_training_steps=cfg.steps)
+    rng = np.random.default_rng(cfg.seed)
+    step = 0
+    state_path = out / "pretrain_state.pt"
+    if state_path.exists():
+        st = torch.load(state_path, map_location="cpu", weights_only=False)
+        model.load_state_dict(st["model"])
+        head.load_state_dict(st["head"])
+        opt.load_state_dict(st["opt"])
+        sched.load_state_dict(st["sched"])
+        rng.bit_generator.state = st["np_rng"]
+        torch.set_rng_state(st["torch_global_rng"])
+        step = int(st["step"])
+        log(f"[goal_pose] resumed from {state_path} at step {step}")
+    curve_path = out / "curve.csv"
+    curve = open(curve_path, "w" if step == 0 or not curve_path.exists() else "a", newline="")
+    writer = csv.writer(curve)
+    if step == 0:
+        writer.writerow(["step", "loss", "lr", "val_r2_x", "val_r2_y", "val_median_pos_err_m", "elapsed_s"])
+    history = []
+    if step == 0:
+        history.append({"step": 0, **evaluate(model, head, val_ds, cfg, True)})
+        log(f"[goal_pose] step 0: {history[-1]}")
+
+    def save_state():
+        tmp = state_path.with_suffix(".tmp")
+        torch.save({"model": model.state_dict(), "head": head.state_dict(), "opt": opt.state_dict(),
+                    "sched": sched.state_dict(), "np_rng": rng.bit_generator.state,
+                    "torch_global_rng": torch.get_rng_state(), "step": step, "config": asdict(cfg)}, tmp)
+        tmp.replace(state_path)
+
+    t0 = time.time()
+    bar = tqdm(total=cfg.steps, initial=step, desc="goal_pose", dynamic_ncols=True, mininterval=5)
+    finished = True
+    while step < cfg.steps:
+        b = pose_batch(train_ds, rng.integers(0, len(train_ds), cfg.batch_size), rng, cfg.max_dist)
+        loss = torch.nn.functional.mse_loss(head(goal_tokens(model, b["current"], b["goal"], True)), b["target"])
+        opt.zero_grad(set_to_none=True)
+        loss.backward()
+        opt.step()
+        sched.step()
+        step += 1
+        bar.update(1)
+        bar.set_postfix(loss=f"{loss.item():.4f}")
+        row = [step, loss.item(), sched.get_last_lr()[0], "", "", "", time.time() - t0]
+        if step % cfg.val_every == 0 or step == cfg.steps:
+            ev = evaluate(model, head, val_ds, cfg, True)
+            history.append({"step": step, **ev})
+            row[3:6] = [ev["r2_x"], ev["r2_y"], ev["median_pos_err_m"]]
+            bar.write(f"[goal_pose] step {step}: val R² x {ev['r2_x']:.3f} y {ev['r2_y']:.3f} "
+                      f"cos {ev['r2_cos']:.3f} sin {ev['r2_sin']:.3f}, median position error "
+                      f"{ev['median_pos_err_m']:.2f} m (mean predictor {ev['median_pos_err_mean_predictor_m']:.2f} m)")
+            save_state()
+            curve.flush()
+        writer.writerow(row)
+        if cfg.max_minutes and time.time() - t0 > cfg.max_minutes * 60 and step < cfg.steps:
+            save_state()
+            finished = False
+            log(f"\n[goal_pose] wall-clock budget of {cfg.max_minutes} min reached at step {step}; rerun to resume")
+            break
+    bar.close()
+    curve.close()
+    summary = {"config": asdict(cfg), "step": step, "finished": finished, "history": history}
+    with open(out / "goal_pose.jsonl", "a") as f:  # one line per sitting (a resumed run adds one)
+        f.write(json.dumps(summary) + "\n")
+    if finished and not cfg.freeze_encoder:
+        meta_out = {**{k: v for k, v in meta.items() if k != "trained_steps"}, "goal_pose_pretrain": asdict(cfg),
+                    "goal_pose_val": history[-1] if history else None}
+        meta_out["trained_steps"] = meta.get("trained_steps")
+        save_nomad(model, cfg.export, metadata=meta_out, half=True)
+        log(f"[goal_pose] exported {cfg.export}")
+    return summary
