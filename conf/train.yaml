@@ -14,6 +14,9 @@
 # as nomad_sim_v5 until it passes runners/eval_policy.py's gates. goal_alternatives 0.5, not 1: the
 # other half keep their own route's goal frames 0-40 steps ahead, the only samples that show the
 # approach to a goal close by. steps 6000: what one 85-min sitting holds at ~1.4 it/s. Other checkpoints:
+#   v8: init_from=checkpoints/train_v7/nomad_sim_v7.pth freeze_goal_encoder=true goal_alternatives=0.5 steps=2500 threads=2 out_dir=checkpoints/train_v8 export=checkpoints/train_v8/nomad_sim_v8.pth
+#   v7: init_from=checkpoints/goal_pose_v5/nomad_goal_pose.pth freeze_goal_encoder=true goal_alternatives=0.5 steps=2500 threads=2 out_dir=checkpoints/train_v7 export=checkpoints/train_v7/nomad_sim_v7.pth
+#       (v7's init_from: python runners/pretrain_goal.py steps=3000 out_dir=checkpoints/goal_pose_v5 export=checkpoints/goal_pose_v5/nomad_goal_pose.pth)
 #   v6: init_from=odg/assets/nomad_sim_v5.pth goal_alternatives=0.7 steps=4000 out_dir=checkpoints/train_v6 export=odg/assets/nomad_sim_v6.pth
 #   v4: dataset=data/sim_dataset_v4.npz goal_alternatives=0 init_from=odg/assets/nomad_sim_v2.pth steps=8000 out_dir=checkpoints/train_v4 export=odg/assets/nomad_sim_v4.pth
 #   v3: dataset=data/sim_dataset_v2.npz explore_alternatives=false goal_alternatives=0 max_dist=20 init_from=checkpoints/train_v2/train_state.pt steps=5000 out_dir=checkpoints/train_v3 export=odg/assets/nomad_sim_v3.pth

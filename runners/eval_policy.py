@@ -257,7 +257,8 @@ def main(argv=None) -> int:
         out.mkdir(parents=True, exist_ok=True)
         (out / "policy_eval.json").write_text(json.dumps({"summary": summ, "gates": gates, "rooms": rows, "goals": goals,
                                                              "goals_masked": masked}, indent=1))
-        _plot(rows, out / "policy_eval.png")
+        if rows:  # --rooms 0: the goal trials only
+            _plot(rows, out / "policy_eval.png")
         _print(summ, gates)
     return 0
 
@@ -275,6 +276,11 @@ def _goal_trials(runner: PolicyRunner, a, robot: RobotSpec, use_goal: bool) -> l
     return out
 
 
+def _mean(xs: list) -> float:
+    """The mean, NaN for none (``--rooms 0``: the goal trials only)."""
+    return float(np.mean(xs)) if len(xs) else float("nan")
+
+
 def summarize(rows: list[dict], goals: list[dict], masked: list[dict], seconds: float, checkpoint: str,
               threads: int | None) -> dict:
     """The summary (the gates' inputs) from the per-room and per-trial records."""
@@ -282,14 +288,14 @@ def summarize(rows: list[dict], goals: list[dict], masked: list[dict], seconds: 
     # the torch thread count changes float reduction order, hence the closed-loop trajectories
     summ = {"rooms": len(rows), "seconds": seconds, "checkpoint": checkpoint, "threads": threads}
     for who in ("nomad", "random", "expert"):
-        summ[f"{who}_collisions_per_min"] = float(np.mean([r[who]["collisions"] for r in rows]) / minutes)
+        summ[f"{who}_collisions_per_min"] = _mean([r[who]["collisions"] for r in rows]) / minutes
         # share of control steps with any contact (the v1 README's figure, 0.42; the gate) and
         # the time in contact per time driven (physics sub-steps; never larger)
-        summ[f"{who}_contact_fraction"] = float(np.mean([r[who]["contact_steps"] for r in rows]) / steps)
-        summ[f"{who}_contact_time_fraction"] = float(np.mean([r[who]["contact_time_s"] for r in rows]) / seconds)
-        summ[f"{who}_distance_per_min_m"] = float(np.mean([r[who]["distance_m"] for r in rows]) / minutes)
+        summ[f"{who}_contact_fraction"] = _mean([r[who]["contact_steps"] for r in rows]) / steps
+        summ[f"{who}_contact_time_fraction"] = _mean([r[who]["contact_time_s"] for r in rows]) / seconds
+        summ[f"{who}_distance_per_min_m"] = _mean([r[who]["distance_m"] for r in rows]) / minutes
     summ.update({
-        "nomad_endpoint_spread_m": float(np.mean([r["nomad"]["spread_m"] for r in rows])),
+        "nomad_endpoint_spread_m": _mean([r["nomad"]["spread_m"] for r in rows]),
         "goal_success_rate": float(np.mean([g["success"] for g in goals])) if goals else float("nan"),
         # NoMaD stops at a goal by its topological graph, which a single goal image lacks: also
         # report how often the robot passed within the success radius of the goal

@@ -78,3 +78,10 @@ def test_summary_and_paired_sign_test_from_the_records(ep, tmp_path, capsys):
     assert ep.main(["--resummarize", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "goal_closer_than_masked_p      0.062" in out and "gate goal_reached_count >= 7: 3.000 FAILS" in out
+
+    # --rooms 0 (the goal trials only): exploration figures are NaN, the goal figures the same
+    import math
+
+    g = ep.summarize([], goals, masked, seconds=60.0, checkpoint="x.pth", threads=2)
+    assert math.isnan(g["nomad_contact_fraction"]) and math.isnan(g["nomad_endpoint_spread_m"])
+    assert {k: v for k, v in g.items() if k.startswith("goal_")} == {k: v for k, v in s.items() if k.startswith("goal_")}

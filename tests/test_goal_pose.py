@@ -117,3 +117,13 @@ def test_pretraining_resumes_where_the_budget_stopped_it(pose_setup):
     assert b["finished"] and b["history"][-1] == a["history"][-1]
     x, y = (load_state_dict_file(pose_setup / f"{n}.pth") for n in ("once", "resumed"))
     assert all(torch.equal(x[k], y[k]) for k in x)
+
+
+def test_runner_rejects_unknown_keys_and_missing_files_in_one_line(tmp_path):
+    from conftest import run_cli
+
+    r = run_cli(["runners/pretrain_goal.py", "stpes=3"])
+    assert r.returncode != 0 and "unknown key(s) stpes" in r.stderr and "Traceback" not in r.stderr
+    r = run_cli(["runners/pretrain_goal.py", f"dataset={tmp_path / 'none.npz'}"])
+    assert r.returncode != 0 and "none.npz not found" in r.stderr and "Traceback" not in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1

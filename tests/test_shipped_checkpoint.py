@@ -119,3 +119,20 @@ def test_the_v6_candidate_is_the_larger_goal_share_run():
     assert meta["trained_steps"] == 4000 and tc["goal_alternatives"] == 0.7 and tc["goal_mask_prob"] == 0.5
     assert tc["dataset"].endswith("sim_dataset_v5.npz") and tc["init_from"].endswith("nomad_sim_v5.pth")
     load_nomad(v6.checkpoint)  # strict
+
+
+def test_the_v8_candidate_is_the_pose_pretrained_goal_encoder_run():
+    """policy=nomad_sim_v8 loads strictly and is what its sidecar says: 2,500 steps with the goal
+    encoder frozen, from v7 (itself from v5 with a goal-pose-pretrained goal encoder); its goal
+    encoder differs from v5's (the pretraining changed it), and so does the rest (fine-tuned)."""
+    v8, meta = _policy("nomad_sim_v8")
+    assert v8.checkpoint == str(ROOT / "odg" / "assets" / "nomad_sim_v8.pth")
+    tc = meta["train_config"]
+    assert meta["trained_steps"] == 2500 and tc["freeze_goal_encoder"] and tc["goal_alternatives"] == 0.5
+    assert tc["dataset"].endswith("sim_dataset_v5.npz") and tc["init_from"].endswith("nomad_sim_v7.pth")
+    assert len(meta["lineage"]) == 4 and "pretrain_goal" in meta["lineage"][1]
+    load_nomad(v8.checkpoint)  # strict
+    v8_sd, v5_sd = load_state_dict_file(v8.checkpoint), load_state_dict_file(ROOT / "odg/assets/nomad_sim_v5.pth")
+    goal = [k for k in v8_sd if k.startswith("vision_encoder.goal_encoder.")]
+    assert goal and any(not (v8_sd[k] == v5_sd[k]).all() for k in goal)
+    assert (v8_sd["vision_encoder.obs_encoder._conv_stem.weight"] != v5_sd["vision_encoder.obs_encoder._conv_stem.weight"]).any()
