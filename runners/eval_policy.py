@@ -317,6 +317,12 @@ def summarize(rows: list[dict], goals: list[dict], masked: list[dict], seconds: 
         untied = sum(c != m for c, m in pairs)
         summ["goal_closer_than_masked_count"] = closer
         summ["goal_closer_than_masked_p"] = float(binomtest(closer, untied).pvalue) if untied else float("nan")
+        # the same pairs on the binary outcomes (exact McNemar: a binomial test on the discordant pairs)
+        for key, ok in (("reached", lambda g: g["best_dist_m"] <= 0.5), ("success", lambda g: bool(g["success"]))):
+            only_c = sum(ok(c) and not ok(m) for c, m in zip(goals, masked))
+            only_m = sum(ok(m) and not ok(c) for c, m in zip(goals, masked))
+            summ[f"goal_{key}_only_conditioned"], summ[f"goal_{key}_only_masked"] = only_c, only_m
+            summ[f"goal_{key}_mcnemar_p"] = float(binomtest(only_c, only_c + only_m).pvalue) if only_c + only_m else 1.0
     return summ
 
 

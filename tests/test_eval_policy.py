@@ -73,6 +73,12 @@ def test_summary_and_paired_sign_test_from_the_records(ep, tmp_path, capsys):
     assert s["goal_success_rate"] == 2 / 6 and abs(s["goal_masked_mean_final_dist_m"] - 2.2) < 1e-12
     # 5 untied pairs (the last ties at 4.0 m), all 5 closer goal-conditioned: p = 2 / 2**5
     assert s["goal_closer_than_masked_count"] == 5 and abs(s["goal_closer_than_masked_p"] - 0.0625) < 1e-12
+    # reached (best <= 0.5): trials 1 and 5 conditioned only, trial 2 in both -> exact McNemar p = 2 / 2**2
+    assert (s["goal_reached_only_conditioned"], s["goal_reached_only_masked"]) == (2, 0)
+    assert abs(s["goal_reached_mcnemar_p"] - 0.5) < 1e-12
+    # success (final <= 0.5): trials 1 and 5 conditioned only, none masked only -> p = 2 / 2**2
+    assert (s["goal_success_only_conditioned"], s["goal_success_only_masked"]) == (2, 0)
+    assert abs(s["goal_success_mcnemar_p"] - 0.5) < 1e-12
     (tmp_path / "policy_eval.json").write_text(json.dumps(
         {"summary": {**s, "threads": None}, "rooms": rows, "goals": goals, "goals_masked": masked}))
     assert ep.main(["--resummarize", str(tmp_path)]) == 0
