@@ -277,7 +277,7 @@ def _goal_trials(runner: PolicyRunner, a, robot: RobotSpec, use_goal: bool) -> l
 
 
 def _mean(xs: list) -> float:
-    """The mean, NaN for none (``--rooms 0``: the goal trials only)."""
+    """The mean, NaN for none (``--rooms 0``: the goal trials only; or no goal trials)."""
     return float(np.mean(xs)) if len(xs) else float("nan")
 
 
@@ -296,14 +296,14 @@ def summarize(rows: list[dict], goals: list[dict], masked: list[dict], seconds: 
         summ[f"{who}_distance_per_min_m"] = _mean([r[who]["distance_m"] for r in rows]) / minutes
     summ.update({
         "nomad_endpoint_spread_m": _mean([r["nomad"]["spread_m"] for r in rows]),
-        "goal_success_rate": float(np.mean([g["success"] for g in goals])) if goals else float("nan"),
+        "goal_success_rate": _mean([g["success"] for g in goals]),
         # NoMaD stops at a goal by its topological graph, which a single goal image lacks: also
         # report how often the robot passed within the success radius of the goal
-        "goal_reached_rate": float(np.mean([g["best_dist_m"] <= 0.5 for g in goals])) if goals else float("nan"),
+        "goal_reached_rate": _mean([g["best_dist_m"] <= 0.5 for g in goals]),
         "goal_reached_count": int(sum(g["best_dist_m"] <= 0.5 for g in goals)),
         "goal_trials": len(goals),
-        "goal_mean_final_dist_m": float(np.mean([g["final_dist_m"] for g in goals])) if goals else float("nan"),
-        "goal_mean_start_dist_m": float(np.mean([g["start_dist_m"] for g in goals])) if goals else float("nan"),
+        "goal_mean_final_dist_m": _mean([g["final_dist_m"] for g in goals]),
+        "goal_mean_start_dist_m": _mean([g["start_dist_m"] for g in goals]),
     })
     if masked:
         from scipy.stats import binomtest

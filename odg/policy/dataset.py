@@ -42,6 +42,16 @@ from odg.policy.actions import get_delta, normalize_deltas
 from odg.policy.preprocess import IMAGENET_MEAN, IMAGENET_STD
 
 
+def relative_pose(poses: np.ndarray, t: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """Pose (..., 3) of ``poses[g]`` in the robot frame of ``poses[t]`` (index arrays that
+    broadcast): x ahead, y left (m), and the heading difference wrapped to (-pi, pi]."""
+    x0, y0, th = poses[t, 0], poses[t, 1], poses[t, 2]
+    dx, dy = poses[g, 0] - x0, poses[g, 1] - y0
+    c, s = np.cos(th), np.sin(th)
+    dth = np.angle(np.exp(1j * (poses[g, 2] - th)))
+    return np.stack([c * dx + s * dy, -s * dx + c * dy, dth], -1)
+
+
 @dataclass(frozen=True)
 class SampleSpec:
     context_size: int = 3
@@ -99,11 +109,7 @@ class TrajectoryDataset:
                 r = np.flatnonzero(alt >= 0)
                 pos[r] = self.alt_labels[t[r], alt[r], :T]
             return normalize_deltas(get_delta(pos / mpu)).astype(np.float32)
-        fut = self.poses[t[:, None] + np.arange(1, T + 1)[None]]  # (B, T, 3)
-        x0, y0, th = self.poses[t, 0:1], self.poses[t, 1:2], self.poses[t, 2:3]
-        dx, dy = fut[..., 0] - x0, fut[..., 1] - y0
-        c, s = np.cos(th), np.sin(th)
-        pos = np.stack([c * dx + s * dy, -s * dx + c * dy], -1) / mpu
+        pos = relative_pose(self.poses, t[:, None], t[:, None] + np.arange(1, T + 1)[None])[..., :2] / mpu
         return normalize_deltas(get_delta(pos)).astype(np.float32)
 
     def context(self, rows: np.ndarray) -> np.ndarray:

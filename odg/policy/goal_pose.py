@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import csv
 import json
-import math
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -24,19 +23,9 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from odg.policy.dataset import SampleSpec, TrajectoryDataset, normalize_images
+from odg.policy.dataset import SampleSpec, TrajectoryDataset, normalize_images, relative_pose
 
 POSE_SCALE_M = 2.0  # x, y targets in units of 2 m (the goals lie 0-2.7 m ahead)
-
-
-def relative_pose(poses: np.ndarray, t: np.ndarray, g: np.ndarray) -> np.ndarray:
-    """Pose (B, 3) of ``poses[g]`` in the robot frame of ``poses[t]``: x ahead, y left (m), and
-    the heading difference wrapped to (-pi, pi]."""
-    x0, y0, th = poses[t, 0], poses[t, 1], poses[t, 2]
-    dx, dy = poses[g, 0] - x0, poses[g, 1] - y0
-    c, s = np.cos(th), np.sin(th)
-    dth = np.angle(np.exp(1j * (poses[g, 2] - th)))
-    return np.stack([c * dx + s * dy, -s * dx + c * dy, dth], -1)
 
 
 def pose_targets(rel: np.ndarray) -> np.ndarray:
@@ -68,11 +57,10 @@ class GoalPoseHead(torch.nn.Module):
         return self.net(token)
 
 
-def goal_tokens(model, current: torch.Tensor, goal: torch.Tensor, channels_last: bool = False) -> torch.Tensor:
-    """The NoMaD goal token (B, D) of uint8 current frames and goal frames (B, H, W, 3)."""
-    cur, gl = normalize_images(current), normalize_images(goal)
-    if channels_last:
-        cur, gl = cur.contiguous(memory_format=torch.channels_last), gl.contiguous(memory_format=torch.channels_last)
+def goal_tokens(model, current: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
+    """The NoMaD goal token (B, D) of uint8 current frames and goal frames (B, H, W, 3), for a
+    model in the ``fast`` recipe's channels-last layout (:func:`odg.policy.train.prepare_model`)."""
+    cur, gl = (normalize_images(x).contiguous(memory_format=torch.channels_last) for x in (current, goal))
     return model.vision_encoder.encode_obsgoal(cur, gl).squeeze(1)
 
 
@@ -104,7 +92,7 @@ class GoalPretrainConfig:
     val_fraction: float = 0.05  # the training split's (TrainConfig's): validation trajectories never trained on
 
 
-def evaluate(model, head: GoalPoseHead, ds: TrajectoryDataset, cfg: GoalPretrainConfig, channels_last: bool) -> dict:
+def evaluate(model, head: GoalPoseHead, ds: TrajectoryDataset, cfg: GoalPretrainConfig) -> dict:
     """Validation R² per target column and the median position error (m), on fixed draws."""
     vr = np.random.default_rng(12345)
     preds, tgts, rels = [], [], []
@@ -112,7 +100,7 @@ def evaluate(model, head: GoalPoseHead, ds: TrajectoryDataset, cfg: GoalPretrain
     with torch.no_grad():
         for _ in range(cfg.val_batches):
             b = pose_batch(ds, vr.integers(0, len(ds), cfg.batch_size), vr, cfg.max_dist)
-            preds.append(head(goal_tokens(model, b["current"], b["goal"], channels_last)).numpy())
+            preds.append(head(goal_tokens(model, b["current"], b["goal"])).numpy())
             tgts.append(b["target"].numpy())
             rels.append(b["rel"])
     model.train()
@@ -132,7 +120,7 @@ def pretrain(cfg: GoalPretrainConfig, log=print) -> dict:
 
     from odg.policy.checkpoint import load_into, load_state_dict_file, read_sidecar, save_nomad
     from odg.policy.nomad import build_nomad
-    from odg.policy.train import _split, prepare_model
+    from odg.policy.train import _goal_modules, _split, prepare_model
 
     torch.set_num_threads(cfg.threads)
     out = Path(cfg.out_dir)
@@ -151,14 +139,12 @@ def pretrain(cfg: GoalPretrainConfig, log=print) -> dict:
     model = prepare_model(build_nomad(**arch), "fast")
     load_into(model, load_state_dict_file(cfg.init_from), cfg.init_from)
     head = GoalPoseHead(model.vision_encoder.obs_encoding_size)
-    enc = [model.vision_encoder.goal_encoder, model.vision_encoder.compress_goal_enc]
+    enc = [] if cfg.freeze_encoder else [p for m in _goal_modules(model) for p in m.parameters()]
     for p in model.parameters():
         p.requires_grad_(False)
-    params = list(head.parameters())
-    if not cfg.freeze_encoder:
-        params += [p for m in enc for p in m.parameters()]
-        for p in params:
-            p.requires_grad_(True)
+    for p in enc:
+        p.requires_grad_(True)
+    params = list(head.parameters()) + enc
     model.train()
     opt = torch.optim.AdamW(params, lr=cfg.lr, weight_decay=cfg.weight_decay)
     sched = get_scheduler("cosine", opt, num_warmup_steps=cfg.warmup_steps, num_training_steps=cfg.steps)
@@ -176,13 +162,14 @@ def pretrain(cfg: GoalPretrainConfig, log=print) -> dict:
         step = int(st["step"])
         log(f"[goal_pose] resumed from {state_path} at step {step}")
     curve_path = out / "curve.csv"
-    curve = open(curve_path, "w" if step == 0 or not curve_path.exists() else "a", newline="")
+    new_curve = step == 0 or not curve_path.exists()
+    curve = open(curve_path, "w" if new_curve else "a", newline="")
     writer = csv.writer(curve)
-    if step == 0:
+    if new_curve:
         writer.writerow(["step", "loss", "lr", "val_r2_x", "val_r2_y", "val_median_pos_err_m", "elapsed_s"])
     history = []
     if step == 0:
-        history.append({"step": 0, **evaluate(model, head, val_ds, cfg, True)})
+        history.append({"step": 0, **evaluate(model, head, val_ds, cfg)})
         log(f"[goal_pose] step 0: {history[-1]}")
 
     def save_state():
@@ -197,7 +184,7 @@ def pretrain(cfg: GoalPretrainConfig, log=print) -> dict:
     finished = True
     while step < cfg.steps:
         b = pose_batch(train_ds, rng.integers(0, len(train_ds), cfg.batch_size), rng, cfg.max_dist)
-        loss = torch.nn.functional.mse_loss(head(goal_tokens(model, b["current"], b["goal"], True)), b["target"])
+        loss = torch.nn.functional.mse_loss(head(goal_tokens(model, b["current"], b["goal"])), b["target"])
         opt.zero_grad(set_to_none=True)
         loss.backward()
         opt.step()
@@ -207,7 +194,7 @@ def pretrain(cfg: GoalPretrainConfig, log=print) -> dict:
         bar.set_postfix(loss=f"{loss.item():.4f}")
         row = [step, loss.item(), sched.get_last_lr()[0], "", "", "", time.time() - t0]
         if step % cfg.val_every == 0 or step == cfg.steps:
-            ev = evaluate(model, head, val_ds, cfg, True)
+            ev = evaluate(model, head, val_ds, cfg)
             history.append({"step": step, **ev})
             row[3:6] = [ev["r2_x"], ev["r2_y"], ev["median_pos_err_m"]]
             bar.write(f"[goal_pose] step {step}: val R² x {ev['r2_x']:.3f} y {ev['r2_y']:.3f} "
@@ -227,9 +214,8 @@ def pretrain(cfg: GoalPretrainConfig, log=print) -> dict:
     with open(out / "goal_pose.jsonl", "a") as f:  # one line per sitting (a resumed run adds one)
         f.write(json.dumps(summary) + "\n")
     if finished and not cfg.freeze_encoder:
-        meta_out = {**{k: v for k, v in meta.items() if k != "trained_steps"}, "goal_pose_pretrain": asdict(cfg),
+        meta_out = {**meta, "trained_steps": meta.get("trained_steps"), "goal_pose_pretrain": asdict(cfg),
                     "goal_pose_val": history[-1] if history else None}
-        meta_out["trained_steps"] = meta.get("trained_steps")
         save_nomad(model, cfg.export, metadata=meta_out, half=True)
         log(f"[goal_pose] exported {cfg.export}")
     return summary
