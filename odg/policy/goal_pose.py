@@ -78,12 +78,12 @@ class GoalPretrainConfig:
     out_dir: str = "checkpoints/goal_pose"
     export: str = "checkpoints/goal_pose/nomad_goal_pose.pth"
     freeze_encoder: bool = False  # True: train the head only (a linear probe of init_from's goal token)
-    steps: int = 3000
-    batch_size: int = 64
-    lr: float = 1e-3
+    steps: int = 3000  # ~10 min on 2 cores; validation R² still rose slowly at 3,000 (README)
+    batch_size: int = 64  # the goal encoder alone costs about a third of a full NoMaD step
+    lr: float = 1e-3  # not tuned: a common AdamW rate for a short supervised regression
     weight_decay: float = 1e-2
     warmup_steps: int = 100
-    max_dist: int = 40
+    max_dist: int = 40  # the v5 recipe's max_dist: the own-route goal frames the fine-tune conditions on
     val_every: int = 250
     val_batches: int = 8
     max_minutes: float = 0.0
