@@ -14,6 +14,8 @@
 # as nomad_sim_v5 until it passes runners/eval_policy.py's gates. goal_alternatives 0.5, not 1: the
 # other half keep their own route's goal frames 0-40 steps ahead, the only samples that show the
 # approach to a goal close by. steps 6000: what one 85-min sitting holds at ~1.4 it/s. Other checkpoints:
+#   v9: init_from=checkpoints/goal_pose_v8d60/nomad_goal_pose.pth freeze_goal_encoder=true goal_alternatives=0.5 steps=2500 threads=2 out_dir=checkpoints/train_v9 export=checkpoints/train_v9/nomad_sim_v9.pth
+#       (v9's init_from: python runners/pretrain_goal.py init_from=checkpoints/train_v8/nomad_sim_v8.pth max_dist=60 steps=3000 out_dir=checkpoints/goal_pose_v8d60 export=checkpoints/goal_pose_v8d60/nomad_goal_pose.pth)
 #   v8: init_from=checkpoints/train_v7/nomad_sim_v7.pth freeze_goal_encoder=true goal_alternatives=0.5 steps=2500 threads=2 out_dir=checkpoints/train_v8 export=checkpoints/train_v8/nomad_sim_v8.pth
 #   v7: init_from=checkpoints/goal_pose_v5/nomad_goal_pose.pth freeze_goal_encoder=true goal_alternatives=0.5 steps=2500 threads=2 out_dir=checkpoints/train_v7 export=checkpoints/train_v7/nomad_sim_v7.pth
 #       (v7's init_from: python runners/pretrain_goal.py steps=3000 out_dir=checkpoints/goal_pose_v5 export=checkpoints/goal_pose_v5/nomad_goal_pose.pth)

@@ -127,3 +127,20 @@ def test_runner_rejects_unknown_keys_and_missing_files_in_one_line(tmp_path):
     r = run_cli(["runners/pretrain_goal.py", f"dataset={tmp_path / 'none.npz'}"])
     assert r.returncode != 0 and "none.npz not found" in r.stderr and "Traceback" not in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
+
+
+def test_distance_report_bins_goals_by_steps_ahead_and_a_rerun_re_measures_without_training(pose_setup):
+    import json
+
+    cfg = _cfg(pose_setup, "bins")
+    a = pretrain(cfg, log=lambda *_: None)
+    exported = (pose_setup / "bins.pth").stat().st_mtime_ns
+    b = pretrain(cfg, log=lambda *_: None)  # the out_dir is finished: measure again, train and export nothing
+    assert b["step"] == 3 and b["history"] == [] and json.dumps(b["by_distance"]) == json.dumps(a["by_distance"])
+    assert (pose_setup / "bins.pth").stat().st_mtime_ns == exported
+    bins = a["by_distance"]
+    assert [(x["steps_lo"], x["steps_hi"]) for x in bins] == [(0, 20), (20, 40), (40, 60), (60, 80)]
+    # straight trajectories of 24 steps, 0.07 m apart: d steps ahead lie 0.07 d away; none lie 40 ahead
+    assert bins[0]["n"] > 0 and bins[0]["median_goal_dist_m"] <= 20 * 0.07 + 1e-6
+    assert bins[1]["n"] == 0 or bins[1]["median_goal_dist_m"] >= 20 * 0.07 - 1e-6
+    assert bins[2]["n"] == bins[3]["n"] == 0 and np.isnan(bins[2]["median_pos_err_m"])

@@ -113,6 +113,40 @@ def evaluate(model, head: GoalPoseHead, ds: TrajectoryDataset, cfg: GoalPretrain
             "median_goal_dist_m": float(np.median(np.linalg.norm(rel[:, :2], axis=1))), "samples": int(len(p))}
 
 
+DISTANCE_BINS = (0, 20, 40, 60, 80)  # steps ahead; the goal trials' goals lie 2-3 m (~30-45 steps) away
+
+
+def distance_report(model, head: GoalPoseHead, ds: TrajectoryDataset, edges=DISTANCE_BINS, per_bin: int = 512,
+                    seed: int = 54321) -> list[dict]:
+    """Where the goal token fails: per bin of steps ahead [lo, hi], the median goal distance, the
+    median position error and the median bearing error of the goals at least 0.3 m away (fixed
+    draws; a draw whose goal would lie past its trajectory's end is dropped and counted out)."""
+    rng = np.random.default_rng(seed)
+    out = []
+    model.eval()
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        rows = rng.integers(0, len(ds), per_bin)
+        t, k = ds.index[rows], ds.owner[rows]
+        d = rng.integers(lo, hi + 1, per_bin)
+        keep = t + d <= ds.ends[k] - 1
+        t, g = t[keep], t[keep] + d[keep]
+        rel = relative_pose(ds.poses, t, g)
+        y = pose_targets(rel)
+        with torch.no_grad():
+            p = np.concatenate([head(goal_tokens(model, torch.from_numpy(ds.frames[t[i:i + 64]]),
+                                                 torch.from_numpy(ds.frames[g[i:i + 64]]))).numpy()
+                                for i in range(0, len(t), 64)]) if len(t) else np.zeros((0, 4), np.float32)
+        dist = np.linalg.norm(rel[:, :2], axis=1)
+        err = np.linalg.norm((p[:, :2] - y[:, :2]) * POSE_SCALE_M, axis=1)
+        far = dist >= 0.3
+        bearing = np.abs(np.angle(np.exp(1j * (np.arctan2(p[far, 1], p[far, 0]) - np.arctan2(y[far, 1], y[far, 0])))))
+        med = (lambda x: float(np.median(x)) if len(x) else float("nan"))
+        out.append({"steps_lo": int(lo), "steps_hi": int(hi), "n": int(len(t)), "median_goal_dist_m": med(dist),
+                    "median_pos_err_m": med(err), "median_bearing_err_deg": med(np.degrees(bearing))})
+    model.train()
+    return out
+
+
 def pretrain(cfg: GoalPretrainConfig, log=print) -> dict:
     """Train the goal encoder (or, frozen, the head) on goal poses; resumable; exports the full model."""
     from diffusers.optimization import get_scheduler
@@ -179,7 +213,7 @@ def pretrain(cfg: GoalPretrainConfig, log=print) -> dict:
                     "torch_global_rng": torch.get_rng_state(), "step": step, "config": asdict(cfg)}, tmp)
         tmp.replace(state_path)
 
-    t0 = time.time()
+    t0, first_step = time.time(), step
     bar = tqdm(total=cfg.steps, initial=step, desc="goal_pose", dynamic_ncols=True, mininterval=5)
     finished = True
     while step < cfg.steps:
@@ -211,9 +245,15 @@ def pretrain(cfg: GoalPretrainConfig, log=print) -> dict:
     bar.close()
     curve.close()
     summary = {"config": asdict(cfg), "step": step, "finished": finished, "history": history}
+    if finished:  # also on a rerun of a finished out_dir: it re-measures the saved state
+        summary["by_distance"] = distance_report(model, head, val_ds)
+        for b in summary["by_distance"]:
+            log(f"[goal_pose] goals {b['steps_lo']}-{b['steps_hi']} steps ahead (median {b['median_goal_dist_m']:.2f} m,"
+                f" n {b['n']}): median position error {b['median_pos_err_m']:.2f} m, "
+                f"bearing error {b['median_bearing_err_deg']:.0f} deg")
     with open(out / "goal_pose.jsonl", "a") as f:  # one line per sitting (a resumed run adds one)
         f.write(json.dumps(summary) + "\n")
-    if finished and not cfg.freeze_encoder:
+    if finished and not cfg.freeze_encoder and step > first_step:  # a re-measuring rerun exports nothing
         meta_out = {**meta, "trained_steps": meta.get("trained_steps"), "goal_pose_pretrain": asdict(cfg),
                     "goal_pose_val": history[-1] if history else None}
         save_nomad(model, cfg.export, metadata=meta_out, half=True)
