@@ -2,6 +2,7 @@
 
     python runners/eval_policy.py --rooms 20 --seconds 60 [--checkpoint PATH] [--out DIR] [--masked-goal-control]
     python runners/eval_policy.py --resummarize docs/results/policy_eval_v5   # summary + gates from the archive
+    python runners/eval_policy.py --resummarize DIR --seed 10                # an archive made with --seed 10
 
 On ``--rooms`` procedurally generated offices of the ``val`` split (never seen in training), from
 a random free start, for ``--seconds`` of simulated time each:
@@ -19,8 +20,13 @@ a random free start, for ``--seconds`` of simulated time each:
   trials are driven again with the goal masked (exploration): a policy that reads its goal image
   passes more of them goal-conditioned than masked (v4: 4/10 conditioned, 6/10 masked).
 
+Each goal trial's record holds its seed, driven positions, steps in contact, planned route length
+and the goal image's view depth (:func:`goal_view_depth`); the summary splits the passes by that
+depth (< :data:`GOAL_VIEW_NEAR_M`: the goal image looks at an obstacle) with Fisher's exact test.
+
 Prints a table and writes ``policy_eval.json`` (with the quality gates of :data:`GATES` and
-whether each holds) and ``policy_eval.png`` to ``--out``.
+whether each holds), ``policy_eval.png`` (exploration) and ``goal_trials.png`` (every goal trial
+on its room's map) to ``--out``.
 """
 
 from __future__ import annotations
@@ -168,8 +174,25 @@ def random_waypoints(layout, start, steps: int, seed: int, robot: RobotSpec, hol
     return _summary(st, traj)
 
 
-def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec, use_goal: bool = True) -> dict | None:
-    """One goal trial; ``use_goal=False`` drives it with the goal masked (the control)."""
+GOAL_VIEW_NEAR_M = 1.0  # a goal image whose view meets an obstacle this close is a "near" one (README)
+
+
+def goal_view_depth(grid, xy, yaw: float, max_m: float = 15.0, step_m: float = 0.02) -> float:
+    """Free distance (m) from ``xy`` along heading ``yaw`` to the first cell of ``grid`` that is not free
+    (or its edge): how far the goal image looks before it meets a wall or a piece of furniture."""
+    d = np.array([math.cos(yaw), math.sin(yaw)])
+    for r in np.arange(0.0, max_m, step_m):
+        q = np.asarray(xy, float) + r * d
+        i = math.floor((q[1] - grid.origin_xy[1]) / grid.resolution)  # floor, not int(): int(-0.5) is cell 0
+        j = math.floor((q[0] - grid.origin_xy[0]) / grid.resolution)
+        if not (0 <= i < grid.grid.shape[0] and 0 <= j < grid.grid.shape[1]) or grid.grid[i, j]:
+            return float(r)
+    return float(max_m)
+
+
+def goal_trial_setup(seed: int) -> dict | None:
+    """A goal trial's room, start pose (facing along the planned route), goal 2-3 m away, the
+    goal image's heading (the route's last leg) and the planned route; None if none is found."""
     rng = np.random.default_rng(seed)
     layout = generate_office(seed, split="val", density=0.05)
     start, grid, clear = _free_start(layout, rng)
@@ -187,6 +210,15 @@ def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec, us
         return None
     gyaw = math.atan2(*(path[-1] - path[-4])[::-1])
     start[2] = math.atan2(*(path[min(6, len(path) - 1)] - path[0])[::-1])
+    return {"layout": layout, "grid": grid, "start": start, "goal": goal, "goal_yaw": gyaw, "path": path}
+
+
+def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec, use_goal: bool = True) -> dict | None:
+    """One goal trial; ``use_goal=False`` drives it with the goal masked (the control)."""
+    setup = goal_trial_setup(seed)
+    if setup is None:
+        return None
+    layout, start, goal, gyaw, path = (setup[k] for k in ("layout", "start", "goal", "goal_yaw", "path"))
     gen = torch.Generator().manual_seed(seed)
     with World(layout) as world:
         world.spawn_robot(goal[0], goal[1], gyaw)
@@ -194,6 +226,7 @@ def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec, us
         world.set_pose(*start)
         frames: list[np.ndarray] = []
         best = math.inf
+        xy, contact_steps = [world.true_pose()[:2].tolist()], 0
         for k in range(steps):
             frames.append(world.onboard_frame().rgb)
             ctx = frames[-4:]
@@ -203,14 +236,20 @@ def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec, us
             res = runner.sampler.sample(runner.model, cond, num_samples=runner.num_samples, generator=gen)
             wp = (res.positions[0, 2] * runner.metres_per_unit).numpy()
             v, w = pd_control(wp, dt=DT, max_v=robot.max_v, max_w=robot.max_w)
-            world.step(v, w, DT)
+            contact_steps += int(bool(world.step(v, w, DT).touched))
+            xy.append(world.true_pose()[:2].tolist())
             d = float(np.linalg.norm(world.true_pose()[:2] - goal))
             best = min(best, d)
             if d < 0.3:
                 break
         final = float(np.linalg.norm(world.true_pose()[:2] - goal))
+    # what happened, not only how it ended: the planned route's length (a detour when > the straight
+    # distance), the steps in contact, and the driven positions (2 decimals, ~1 kB a trial)
     return {"start_dist_m": float(np.linalg.norm(start[:2] - goal)), "final_dist_m": final, "best_dist_m": best,
-            "success": final <= 0.5}
+            "success": final <= 0.5, "seed": seed, "goal_view_depth_m": goal_view_depth(setup["grid"], goal, gyaw),
+            "path_m": float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum()),
+            "contact_steps": contact_steps, "steps": len(xy) - 1, "goal_xy": goal.round(2).tolist(),
+            "trajectory_xy": np.round(xy, 2).tolist()}
 
 
 def main(argv=None) -> int:
@@ -229,7 +268,7 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     with user_errors():
         if a.resummarize:
-            return resummarize(a.resummarize)
+            return resummarize(a.resummarize, a.seed)
         torch.set_num_threads(a.threads)
         robot = RobotSpec()
         runner = PolicyRunner(load_nomad(a.checkpoint), max_v=robot.max_v, rate_hz=RATE)
@@ -259,6 +298,8 @@ def main(argv=None) -> int:
                                                              "goals_masked": masked}, indent=1))
         if rows:  # --rooms 0: the goal trials only
             _plot(rows, out / "policy_eval.png")
+        if goals:
+            _plot_goals(goals, masked, out / "goal_trials.png")
         _print(summ, gates)
     return 0
 
@@ -323,7 +364,28 @@ def summarize(rows: list[dict], goals: list[dict], masked: list[dict], seconds: 
             only_m = sum(ok(m) and not ok(c) for c, m in zip(goals, masked))
             summ[f"goal_{key}_only_conditioned"], summ[f"goal_{key}_only_masked"] = only_c, only_m
             summ[f"goal_{key}_mcnemar_p"] = float(binomtest(only_c, only_c + only_m).pvalue) if only_c + only_m else 1.0
+    if goals and all("goal_view_depth_m" in g for g in goals):
+        summ.update(_by_goal_view(goals, masked))
     return summ
+
+
+def _by_goal_view(goals: list[dict], masked: list[dict]) -> dict:
+    """Passes split by whether the goal image looks at an obstacle within ``GOAL_VIEW_NEAR_M``, and
+    Fisher's exact test of the goal-conditioned pass rate near against open (unit: a goal trial)."""
+    from scipy.stats import fisher_exact
+
+    near = [g["goal_view_depth_m"] < GOAL_VIEW_NEAR_M for g in goals]
+    out = {"goal_view_near_trials": int(sum(near))}
+    for who, recs in (("", goals), ("masked_", masked)):
+        if not recs:
+            continue
+        ok = [g["best_dist_m"] <= 0.5 for g in recs]
+        out[f"goal_{who}reached_view_near"] = int(sum(o for o, n in zip(ok, near) if n))
+        out[f"goal_{who}reached_view_open"] = int(sum(o for o, n in zip(ok, near) if not n))
+    a, n = out["goal_reached_view_near"], out["goal_view_near_trials"]
+    b, m = out["goal_reached_view_open"], len(goals) - n
+    out["goal_view_fisher_p"] = float(fisher_exact([[a, n - a], [b, m - b]]).pvalue) if n and m else float("nan")
+    return out
 
 
 def _print(summ: dict, gates: dict) -> None:
@@ -332,12 +394,17 @@ def _print(summ: dict, gates: dict) -> None:
         print(f"gate {k} {g['op']} {g['threshold']}: {g['value']:.3f} {'holds' if g['holds'] else 'FAILS'}")
 
 
-def resummarize(path: str) -> int:
+def resummarize(path: str, seed: int = 0) -> int:
     """Recompute and print the summary and gates of an archived ``policy_eval.json`` (or its folder)
-    from its stored records: the README's gate tables rebuild from the archive with this."""
+    from its stored records: the README's gate tables rebuild from the archive with this. ``seed``
+    is the run's ``--seed`` (the goal trials' seeds of records that do not store theirs)."""
     p = Path(path)
     d = json.loads((p / "policy_eval.json" if p.is_dir() else p).read_text())
     old = d["summary"]
+    for i, g in enumerate(d["goals"]):  # records before the goal-view field: recompute it from the trial's seed
+        if "goal_view_depth_m" not in g:  # (500 + --seed + i: such archives hold every trial they asked for)
+            setup = goal_trial_setup(g.get("seed", 500 + seed + i))
+            g["goal_view_depth_m"] = goal_view_depth(setup["grid"], setup["goal"], setup["goal_yaw"])
     try:
         summ = summarize(d["rooms"], d["goals"], d.get("goals_masked", []), seconds=old["seconds"],
                          checkpoint=old["checkpoint"], threads=old.get("threads"))
@@ -368,6 +435,41 @@ def _plot(rows, path: Path, n: int = 6) -> None:
         ax.plot(*np.asarray(r["nomad"]["trajectory"])[0], "ko", ms=4)
         ax.set_title(f"val room {r['room']}", fontsize=9)
         ax.legend(fontsize=6, loc="upper right")
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def _plot_goals(goals: list[dict], masked: list[dict], path: Path, cols: int = 10) -> None:
+    """Every goal trial on its room's true map: the goal-conditioned drive (red: passed within
+    0.5 m, black: not) and, if run, the masked one (grey), start dot, goal star, 0.5 m circle."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Circle
+
+    from odg.mapping.grid import OCCUPIED
+
+    rows = (len(goals) + cols - 1) // cols
+    fig = Figure(figsize=(1.9 * min(cols, len(goals)), 2.0 * rows))
+    FigureCanvasAgg(fig)
+    for i, g in enumerate(goals):
+        ax = fig.add_subplot(rows, min(cols, len(goals)), i + 1)
+        grid = scene_grid(generate_office(g["seed"], split="val", density=0.05))
+        ax.imshow(grid.grid == OCCUPIED, origin="lower", extent=grid.extent, cmap="Greys")
+        if i < len(masked) and "trajectory_xy" in masked[i]:
+            t = np.asarray(masked[i]["trajectory_xy"])
+            ax.plot(t[:, 0], t[:, 1], color="0.6", lw=0.8)
+        t = np.asarray(g["trajectory_xy"])
+        passed = g["best_dist_m"] <= 0.5
+        ax.plot(t[:, 0], t[:, 1], color="tab:red" if passed else "k", lw=1)
+        ax.plot(*t[0], "o", color="tab:blue", ms=3)
+        ax.plot(*g["goal_xy"], "*", color="tab:orange", ms=8)
+        ax.add_patch(Circle(g["goal_xy"], 0.5, fill=False, color="tab:orange", lw=0.6))
+        lo, hi = np.minimum(t.min(0), g["goal_xy"]) - 1.0, np.maximum(t.max(0), g["goal_xy"]) + 1.0
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
+        ax.set_title(f"{g['seed']}: best {g['best_dist_m']:.2f} m", fontsize=7)
         ax.set_xticks([])
         ax.set_yticks([])
     fig.tight_layout()

@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from conftest import load_runner
@@ -49,6 +50,13 @@ def test_goal_trial_control_masks_the_goal(ep, monkeypatch, use_goal):
     assert res is not None and 2.0 <= res["start_dist_m"] <= 3.0
     assert res["best_dist_m"] <= res["start_dist_m"] + 0.31 * 3 / ep.RATE + 1e-6  # 3 steps at <= max_v
     assert seen == [not use_goal] * 3
+    traj = np.array(res["trajectory_xy"])
+    assert res["steps"] == 3 and traj.shape == (4, 2) and 0 <= res["contact_steps"] <= 3
+    assert abs(np.linalg.norm(traj[-1] - res["goal_xy"]) - res["final_dist_m"]) < 0.01  # 2-decimal rounding
+    assert res["path_m"] >= res["start_dist_m"] - 0.1  # a planned route is no shorter than the straight line (grid cells)
+    setup = ep.goal_trial_setup(500)
+    assert res["seed"] == 500 and res["goal_xy"] == setup["goal"].round(2).tolist()
+    assert res["goal_view_depth_m"] == ep.goal_view_depth(setup["grid"], setup["goal"], setup["goal_yaw"])
 
 
 def _room(collisions, contact_steps, contact_s, dist, spread=0.2):
@@ -91,3 +99,31 @@ def test_summary_and_paired_sign_test_from_the_records(ep, tmp_path, capsys):
     g = ep.summarize([], goals, masked, seconds=60.0, checkpoint="x.pth", threads=2)
     assert math.isnan(g["nomad_contact_fraction"]) and math.isnan(g["nomad_endpoint_spread_m"])
     assert {k: v for k, v in g.items() if k.startswith("goal_")} == {k: v for k, v in s.items() if k.startswith("goal_")}
+
+
+def test_goal_view_depth_is_the_free_distance_ahead_to_an_obstacle_or_the_edge(ep):
+    from odg.mapping.grid import OccupancyGrid
+
+    occ = np.zeros((20, 20), np.int8)
+    occ[:, 15] = 1  # a wall at x in [1.5, 1.6) m
+    g = OccupancyGrid(grid=occ, origin_xy=(0.0, 0.0), resolution=0.1)
+    assert abs(ep.goal_view_depth(g, (0.55, 1.05), 0.0) - 0.95) <= 0.02  # east: the wall
+    assert abs(ep.goal_view_depth(g, (0.55, 1.05), np.pi) - 0.55) <= 0.02  # west: the map's edge
+    assert abs(ep.goal_view_depth(g, (0.55, 0.05), np.pi / 2) - 1.95) <= 0.02  # north, along the wall
+
+
+def test_passes_split_by_goal_view_with_fisher_exact_test(ep):
+    from scipy.stats import fisher_exact
+
+    t = lambda best, depth: {"start_dist_m": 2.5, "best_dist_m": best, "final_dist_m": best,  # noqa: E731
+                             "success": best <= 0.5, "goal_view_depth_m": depth}
+    goals = [t(0.3, 0.2), t(0.9, 0.5), t(1.2, 0.8), t(0.3, 2.0), t(0.4, 3.0), t(0.2, 1.0), t(1.5, 4.0)]
+    masked = [t(0.9, 0.2), t(0.9, 0.5), t(0.4, 0.8), t(0.9, 2.0), t(0.3, 3.0), t(0.9, 1.0), t(0.9, 4.0)]
+    s = ep.summarize([], goals, masked, seconds=60.0, checkpoint="x.pth", threads=1)
+    # near (< 1 m): trials 0-2, one passes conditioned, one masked; open (1 m counts as open): 3 of 4 and 1 of 4
+    assert s["goal_view_near_trials"] == 3
+    assert (s["goal_reached_view_near"], s["goal_reached_view_open"]) == (1, 3)
+    assert (s["goal_masked_reached_view_near"], s["goal_masked_reached_view_open"]) == (1, 1)
+    assert s["goal_view_fisher_p"] == fisher_exact([[1, 2], [3, 1]]).pvalue
+    assert "goal_view_near_trials" not in ep.summarize([], [{k: v for k, v in g.items() if k != "goal_view_depth_m"}
+                                                            for g in goals], [], 60.0, "x.pth", 1)
