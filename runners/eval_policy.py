@@ -180,14 +180,13 @@ GOAL_VIEW_NEAR_M = 1.0  # a goal image whose view meets an obstacle this close i
 def goal_view_depth(grid, xy, yaw: float, max_m: float = 15.0, step_m: float = 0.02) -> float:
     """Free distance (m) from ``xy`` along heading ``yaw`` to the first cell of ``grid`` that is not free
     (or its edge): how far the goal image looks before it meets a wall or a piece of furniture."""
-    d = np.array([math.cos(yaw), math.sin(yaw)])
-    for r in np.arange(0.0, max_m, step_m):
-        q = np.asarray(xy, float) + r * d
-        i = math.floor((q[1] - grid.origin_xy[1]) / grid.resolution)  # floor, not int(): int(-0.5) is cell 0
-        j = math.floor((q[0] - grid.origin_xy[0]) / grid.resolution)
-        if not (0 <= i < grid.grid.shape[0] and 0 <= j < grid.grid.shape[1]) or grid.grid[i, j]:
-            return float(r)
-    return float(max_m)
+    r = np.arange(0.0, max_m, step_m)
+    q = np.asarray(xy, float) + r[:, None] * np.array([math.cos(yaw), math.sin(yaw)])
+    inside = grid.contains(q)
+    row, col = grid.world_to_cell(q[inside])
+    blocked = ~inside
+    blocked[inside] = grid.grid[row, col] != 0
+    return float(r[np.argmax(blocked)]) if blocked.any() else float(max_m)
 
 
 def goal_trial_setup(seed: int) -> dict | None:
@@ -201,16 +200,18 @@ def goal_trial_setup(seed: int) -> dict | None:
         dist = rng.uniform(2.0, 3.0)
         goal = start[:2] + dist * np.array([math.cos(yaw), math.sin(yaw)])
         try:
-            path = plan_path(grid, start[:2], goal, robot_radius=0.17).points
+            planned = plan_path(grid, start[:2], goal, robot_radius=0.17)
         except Exception:
             continue
+        path = planned.points
         if len(path) > 3 and np.linalg.norm(path[-1] - path[-4]) > 0:
             break
     else:
         return None
     gyaw = math.atan2(*(path[-1] - path[-4])[::-1])
     start[2] = math.atan2(*(path[min(6, len(path) - 1)] - path[0])[::-1])
-    return {"layout": layout, "grid": grid, "start": start, "goal": goal, "goal_yaw": gyaw, "path": path}
+    return {"layout": layout, "grid": grid, "start": start, "goal": goal, "goal_yaw": gyaw, "path": path,
+            "path_m": planned.length_m}
 
 
 def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec, use_goal: bool = True) -> dict | None:
@@ -218,7 +219,7 @@ def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec, us
     setup = goal_trial_setup(seed)
     if setup is None:
         return None
-    layout, start, goal, gyaw, path = (setup[k] for k in ("layout", "start", "goal", "goal_yaw", "path"))
+    layout, start, goal, gyaw = (setup[k] for k in ("layout", "start", "goal", "goal_yaw"))
     gen = torch.Generator().manual_seed(seed)
     with World(layout) as world:
         world.spawn_robot(goal[0], goal[1], gyaw)
@@ -237,8 +238,9 @@ def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec, us
             wp = (res.positions[0, 2] * runner.metres_per_unit).numpy()
             v, w = pd_control(wp, dt=DT, max_v=robot.max_v, max_w=robot.max_w)
             contact_steps += int(bool(world.step(v, w, DT).touched))
-            xy.append(world.true_pose()[:2].tolist())
-            d = float(np.linalg.norm(world.true_pose()[:2] - goal))
+            here = world.true_pose()[:2]
+            xy.append(here.tolist())
+            d = float(np.linalg.norm(here - goal))
             best = min(best, d)
             if d < 0.3:
                 break
@@ -247,7 +249,7 @@ def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec, us
     # distance), the steps in contact, and the driven positions (2 decimals, ~1 kB a trial)
     return {"start_dist_m": float(np.linalg.norm(start[:2] - goal)), "final_dist_m": final, "best_dist_m": best,
             "success": final <= 0.5, "seed": seed, "goal_view_depth_m": goal_view_depth(setup["grid"], goal, gyaw),
-            "path_m": float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum()),
+            "path_m": setup["path_m"],
             "contact_steps": contact_steps, "steps": len(xy) - 1, "goal_xy": goal.round(2).tolist(),
             "trajectory_xy": np.round(xy, 2).tolist()}
 
