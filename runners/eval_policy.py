@@ -174,7 +174,10 @@ def random_waypoints(layout, start, steps: int, seed: int, robot: RobotSpec, hol
     return _summary(st, traj)
 
 
-GOAL_VIEW_NEAR_M = 1.0  # a goal image whose view meets an obstacle this close is a "near" one (README)
+# a goal image whose view meets an obstacle this close is a "near" one. 1 m was picked by eye from
+# v8's goal-trial plots, not searched over, and the split is
+# exploratory (README "Goals further ahead"); it changes no gate
+GOAL_VIEW_NEAR_M = 1.0
 
 
 def goal_view_depth(grid, xy, yaw: float, max_m: float = 15.0, step_m: float = 0.02) -> float:
