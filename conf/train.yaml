@@ -35,6 +35,8 @@ max_dist: 40
 recipe: fast
 goal_aux_weight: 0.0   # > 0: a training-only goal-token head (GoalAuxHead, beyond NoMaD); 0 = the official loss
 freeze_goal_encoder: false   # true: the goal encoder + compress_goal_enc stay as init_from has them (a pose-pretrained goal token, runners/pretrain_goal.py)
+goal_pose_weight: 0.0   # > 0: the goal encoder trains, and + this x the goal-pose loss (runners/pretrain_goal.py's) on own-route pairs (beyond NoMaD)
+goal_pose_max_dist: 60  # those pairs' goals lie 0..this many steps ahead
 arch: {width_coefficient: 0.35, depth_coefficient: 0.35}
 steps: 6000      # v5 ran 6,000 (v4: 8,000 in 90 min at threads=2 on a quiet 2-core VM)
 batch_size: 32

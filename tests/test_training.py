@@ -180,19 +180,21 @@ def test_train_export_and_resume(tiny_dataset, tmp_path):
     assert read_sidecar(tmp_path / "sim.pth")["trained_steps"] == 3
 
 
-@pytest.mark.parametrize("aux", [0.0, 0.5])
-def test_resumed_training_equals_training_in_one_go(tiny_dataset, tmp_path, aux):
+@pytest.mark.parametrize("extra", [{}, {"goal_aux_weight": 0.5}, {"goal_pose_weight": 0.5, "goal_pose_max_dist": 10}],
+                         ids=["official", "goal_aux", "goal_pose"])
+def test_resumed_training_equals_training_in_one_go(tiny_dataset, tmp_path, extra):
     """The documented resume (a wall-clock budget stops the run; rerunning the same command
     continues): 2 runs stopped by the budget after 1 step each, then one finishing the remaining
     3 steps == 5 steps in one go, bit for bit: model, EMA, optimiser (AdamW moments, step
     counts), LR schedule, both RNGs, the exported weights and every logged loss; with the goal
-    auxiliary head too (its weights are in the state)."""
+    auxiliary head too (its weights are in the state), and with the goal-pose loss (its head and
+    its pairs' RNG are in the state, and its loss is in the curve)."""
     path, _ = tiny_dataset
 
     def cfg(name, **kw):
         return TrainConfig(dataset=str(path), out_dir=str(tmp_path / name), export=str(tmp_path / f"{name}.pth"),
                            arch=ARCH, steps=5, batch_size=4, save_every=100, val_every=100, warmup_steps=2,
-                           lr=1e-3, threads=1, goal_aux_weight=aux, **kw)
+                           lr=1e-3, threads=1, **extra, **kw)
 
     s = train(cfg("once"), **QUIET)
     assert s == {**s, "step": 5, "finished": True}
@@ -203,7 +205,8 @@ def test_resumed_training_equals_training_in_one_go(tiny_dataset, tmp_path, aux)
     assert s["step"] == 5 and s["finished"]
 
     a, b = _state(tmp_path / "once"), _state(tmp_path / "resumed")
-    assert ("goal_aux_head" in a) == (aux > 0)
+    assert ("goal_aux_head" in a) == ("goal_aux_weight" in extra)
+    assert ("goal_pose_head" in a) == ("pose_rng" in a) == ("goal_pose_weight" in extra)
     for key in ("step", "model", "ema", "opt", "sched", "np_rng", "torch_rng"):
         _assert_tree_equal(a[key], b[key], key)
     assert [k for k in a if k != "config"] == [k for k in b if k != "config"]
@@ -214,7 +217,9 @@ def test_resumed_training_equals_training_in_one_go(tiny_dataset, tmp_path, aux)
     ca = pd.read_csv(tmp_path / "once" / "curve.csv")
     cb = pd.read_csv(tmp_path / "resumed" / "curve.csv")
     assert cb.step.tolist() == [1, 2, 3, 4, 5]
-    for col in ("loss", "dist_loss", "diffusion_loss", "lr"):
+    cols = ["loss", "dist_loss", "diffusion_loss", "lr"] + (["goal_pose_loss"] if "goal_pose_weight" in extra else [])
+    assert ("goal_pose_loss" in cb) == ("goal_pose_weight" in extra)
+    for col in cols:
         assert ca[col].tolist() == cb[col].tolist(), col
     shutil.rmtree(tmp_path / "once")
 
@@ -354,6 +359,44 @@ def test_goal_aux_head_weighs_goal_conditioned_samples_only_and_stays_out_of_the
     official = build_nomad(**ARCH).state_dict()
     assert list(load_state_dict_file(tmp_path / "aux.pth")) == list(official)
     load_nomad(tmp_path / "aux.pth")  # strict
+
+
+def test_goal_pose_loss_trains_the_goal_encoder_from_a_fitted_head_and_stays_out_of_the_export(tiny_dataset, tmp_path):
+    """goal_pose_weight: the head starts at the ridge fit (its MSE below the mean predictor's on
+    the fitted pairs), the goal encoder moves, the export holds exactly the official keys (strict
+    load), the held-out per-distance pose report is written, and it refuses a frozen encoder."""
+    from odg.policy.checkpoint import load_state_dict_file
+    from odg.policy.goal_pose import GoalPoseHead, fit_pose_head
+    from odg.policy.nomad import build_nomad
+    from odg.policy.train import prepare_model
+
+    path, _ = tiny_dataset
+    d = np.load(path)
+    ds = TrajectoryDataset(d["frames"], d["poses"], d["traj_ids"], SampleSpec(pad_start=True))
+    torch.manual_seed(0)
+    model = prepare_model(build_nomad(**ARCH), "fast")
+    head = GoalPoseHead(model.vision_encoder.obs_encoding_size)
+    fit = fit_pose_head(model, head, ds, np.random.default_rng(0), max_dist=10, pairs=128, batch=64)
+    assert fit["pairs"] == 128 and fit["mse"] < fit["mse_mean_predictor"]
+
+    base = dict(dataset=str(path), arch=ARCH, batch_size=4, save_every=100, val_every=100, warmup_steps=1,
+                threads=1, lr=1e-3, val_fraction=0.5)
+    train(TrainConfig(out_dir=str(tmp_path / "a"), export=str(tmp_path / "a.pth"), steps=1, **base), **QUIET)
+    s = train(TrainConfig(out_dir=str(tmp_path / "b"), export=str(tmp_path / "b.pth"), steps=2,
+                          init_from=str(tmp_path / "a.pth"), goal_pose_weight=1.0, goal_pose_max_dist=10, **base),
+              **QUIET)
+    src, out = load_state_dict_file(tmp_path / "a.pth"), load_state_dict_file(tmp_path / "b.pth")
+    assert list(out) == list(build_nomad(**ARCH).state_dict())
+    load_nomad(tmp_path / "b.pth")  # strict
+    goal = [k for k in src if k.startswith("vision_encoder.goal_encoder.") and src[k].is_floating_point()]
+    assert any(not torch.equal(src[k], out[k]) for k in goal)
+    rep = s["goal_pose_by_distance"]
+    assert [(r["steps_lo"], r["steps_hi"]) for r in rep] == [(0, 20), (20, 40), (40, 60), (60, 80)]
+    assert rep[0]["n"] > 0 and np.isfinite(rep[0]["median_pos_err_m"])
+    assert (tmp_path / "b" / "goal_pose_by_distance.json").exists()
+    with pytest.raises(ValueError, match="freeze_goal_encoder"):
+        train(TrainConfig(out_dir=str(tmp_path / "c"), export=str(tmp_path / "c.pth"), steps=1,
+                          goal_pose_weight=1.0, freeze_goal_encoder=True, **base), **QUIET)
 
 
 def test_freeze_goal_encoder_keeps_the_goal_token_and_trains_the_rest(tiny_dataset, tmp_path):

@@ -64,6 +64,30 @@ def goal_tokens(model, current: torch.Tensor, goal: torch.Tensor) -> torch.Tenso
     return model.vision_encoder.encode_obsgoal(cur, gl).squeeze(1)
 
 
+def fit_pose_head(model, head: GoalPoseHead, ds: TrajectoryDataset, rng: np.random.Generator, max_dist: int,
+                  pairs: int = 1024, batch: int = 64, ridge: float = 1e-3) -> dict:
+    """Set ``head`` to the ridge least-squares fit (closed form; ``ridge`` x the tokens' mean
+    square on the diagonal, bias unpenalised) of the pose targets on ``model``'s goal tokens of
+    ``pairs`` own-route pairs; returns the fit's MSE and the mean predictor's on those pairs."""
+    model.eval()
+    xs, ys = [], []
+    with torch.no_grad():
+        for _ in range(0, pairs, batch):
+            b = pose_batch(ds, rng.integers(0, len(ds), batch), rng, max_dist)
+            xs.append(goal_tokens(model, b["current"], b["goal"]).double())
+            ys.append(b["target"].double())
+    x, y = torch.cat(xs), torch.cat(ys)
+    xm, ym = x.mean(0), y.mean(0)
+    xc, yc = x - xm, y - ym
+    gram = xc.T @ xc
+    w = torch.linalg.solve(gram + ridge * gram.diagonal().mean() * torch.eye(len(gram), dtype=gram.dtype), xc.T @ yc)
+    with torch.no_grad():
+        head.net.weight.copy_(w.T.float())
+        head.net.bias.copy_((ym - xm @ w).float())
+        mse = float(((head(x.float()) - y.float()) ** 2).mean())
+    return {"pairs": int(len(x)), "mse": mse, "mse_mean_predictor": float((yc ** 2).mean())}
+
+
 def r2_scores(pred: np.ndarray, target: np.ndarray) -> np.ndarray:
     """Per-column coefficient of determination 1 - SSE / SST (1 = perfect, 0 = the column mean)."""
     sse = ((pred - target) ** 2).sum(0)

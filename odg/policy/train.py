@@ -8,9 +8,12 @@ diffusion head (rows whose goal is not a negative), alpha = 1e-4; goal masked wi
 wall-clock budget, and a rerun continues from it, bit-identical to training in one go (the global
 torch RNG, which draws the dropout and drop-connect masks, is part of the saved state).
 
-Beyond NoMaD, both off by default: ``goal_aux_weight`` (a training-only head on the goal token)
-and ``freeze_goal_encoder`` (the goal token's modules keep ``init_from``'s weights, e.g. those
-that :mod:`odg.policy.goal_pose` pretrained on goal poses, while the rest learns to use them).
+Beyond NoMaD, all off by default: ``goal_aux_weight`` (a training-only head on the goal token),
+``freeze_goal_encoder`` (the goal token's modules keep ``init_from``'s weights, e.g. those
+that :mod:`odg.policy.goal_pose` pretrained on goal poses, while the rest learns to use them) and
+``goal_pose_weight`` (the goal encoder trains with the rest, and the goal-pose loss of
+:mod:`odg.policy.goal_pose` stays on beside the official loss, so the token keeps saying where
+the goal lies while it adapts to the decoder).
 """
 
 from __future__ import annotations
@@ -32,6 +35,7 @@ from tqdm import tqdm
 
 from odg.policy.checkpoint import load_into, load_state_dict_file, save_nomad
 from odg.policy.dataset import SampleSpec, TrajectoryDataset, normalize_images
+from odg.policy.goal_pose import GoalPoseHead, distance_report, fit_pose_head, goal_tokens, pose_batch
 from odg.policy.nomad import build_nomad
 
 
@@ -66,6 +70,8 @@ class TrainConfig:
     recipe: str = "fast"  # fast | eager (the v1 checkpoint's: plain eager, NCHW, memory-efficient swish)
     goal_aux_weight: float = 0.0  # > 0: + this x GoalAuxHead's loss (training only; the export is unchanged)
     freeze_goal_encoder: bool = False  # goal encoder + compress_goal_enc fixed (and in eval mode): a pretrained goal token stays
+    goal_pose_weight: float = 0.0  # > 0: + this x the goal-pose MSE (GoalPoseHead, training only) on own-route goal pairs
+    goal_pose_max_dist: int = 60  # those pairs' goals lie 0..this many steps ahead (goal_pose.pose_batch)
 
 
 def prepare_model(model, recipe: str):
@@ -185,20 +191,25 @@ def train(cfg: TrainConfig, log=print) -> dict:
 
     torch.manual_seed(cfg.seed)
     model = prepare_model(build_nomad(**cfg.arch), cfg.recipe)
+    if cfg.goal_pose_weight > 0 and cfg.freeze_goal_encoder:
+        raise ValueError("goal_pose_weight trains the goal encoder; it cannot be combined with freeze_goal_encoder")
     frozen = _goal_modules(model) if cfg.freeze_goal_encoder else []
     for p in (p for m in frozen for p in m.parameters()):
         p.requires_grad_(False)
     _train_mode(model, frozen)
     aux_head = (GoalAuxHead(model.vision_encoder.obs_encoding_size, spec.horizon)
                 if cfg.goal_aux_weight > 0 else None)
+    pose_head = GoalPoseHead(model.vision_encoder.obs_encoding_size) if cfg.goal_pose_weight > 0 else None
     params = ([p for p in model.parameters() if p.requires_grad]
-              + (list(aux_head.parameters()) if aux_head is not None else []))
+              + (list(aux_head.parameters()) if aux_head is not None else [])
+              + (list(pose_head.parameters()) if pose_head is not None else []))
     opt = torch.optim.AdamW(params, lr=cfg.lr, weight_decay=cfg.weight_decay)
     sched = get_scheduler("cosine", opt, num_warmup_steps=cfg.warmup_steps, num_training_steps=cfg.steps)
     ema = EMAModel(model.parameters(), power=cfg.ema_power)
     noise_sched = DDPMScheduler(num_train_timesteps=cfg.num_diffusion_iters, beta_schedule="squaredcos_cap_v2",
                                 clip_sample=True, prediction_type="epsilon")
     rng = np.random.default_rng(cfg.seed)
+    pose_rng = np.random.default_rng(cfg.seed + 1)  # the goal-pose pairs' own stream: rng's draws stay as without them
     gen = torch.Generator().manual_seed(cfg.seed)
     step = 0
     state_path = out / "train_state.pt"
@@ -207,6 +218,9 @@ def train(cfg: TrainConfig, log=print) -> dict:
         model.load_state_dict(st["model"])
         if aux_head is not None:
             aux_head.load_state_dict(st["goal_aux_head"])
+        if pose_head is not None:
+            pose_head.load_state_dict(st["goal_pose_head"])
+            pose_rng.bit_generator.state = st["pose_rng"]
         opt.load_state_dict(st["opt"])
         sched.load_state_dict(st["sched"])
         ema.load_state_dict(st["ema"])
@@ -227,20 +241,30 @@ def train(cfg: TrainConfig, log=print) -> dict:
         model.load_state_dict(st["model"])
         ema.load_state_dict(st["ema"])
         log(f"[train] weights (model + EMA) from {cfg.init_from}, trained {int(st['step'])} steps there")
+    if pose_head is not None and step == 0:
+        # a fresh run starts its head at the least-squares fit to the start weights' token, so the
+        # pose loss's first gradients into the encoder are not those of a random head
+        fit = fit_pose_head(model, pose_head, train_ds, pose_rng, cfg.goal_pose_max_dist)
+        _train_mode(model, frozen)
+        log(f"[train] goal-pose head fitted on {fit['pairs']} pairs: MSE {fit['mse']:.4f} "
+            f"(mean predictor {fit['mse_mean_predictor']:.4f})")
 
     curve_path = out / "curve.csv"
     new_curve = not curve_path.exists() or step == 0
     curve = open(curve_path, "w" if new_curve else "a", newline="")
     writer = csv.writer(curve)
     if new_curve:
-        writer.writerow(["step", "loss", "dist_loss", "diffusion_loss", "val_diffusion_loss", "lr", "elapsed_s"])
+        writer.writerow(["step", "loss", "dist_loss", "diffusion_loss", "val_diffusion_loss", "lr", "elapsed_s"]
+                        + (["goal_pose_loss"] if pose_head is not None else []))
 
     def save_state():
         tmp = state_path.with_suffix(".tmp")
         torch.save({"model": model.state_dict(), "opt": opt.state_dict(), "sched": sched.state_dict(),
                     "ema": ema.state_dict(), "np_rng": rng.bit_generator.state, "torch_rng": gen.get_state(),
                     "torch_global_rng": torch.get_rng_state(), "step": step, "config": asdict(cfg),
-                    **({"goal_aux_head": aux_head.state_dict()} if aux_head is not None else {})}, tmp)
+                    **({"goal_aux_head": aux_head.state_dict()} if aux_head is not None else {}),
+                    **({"goal_pose_head": pose_head.state_dict(), "pose_rng": pose_rng.bit_generator.state}
+                       if pose_head is not None else {})}, tmp)
         tmp.replace(state_path)
 
     def val_loss() -> float:
@@ -266,6 +290,12 @@ def train(cfg: TrainConfig, log=print) -> dict:
     while step < cfg.steps:
         b = train_ds.batch(rng.integers(0, len(train_ds), cfg.batch_size), rng, cfg.goal_mask_prob)
         loss, dl, fl = _losses(model, noise_sched, b, cfg, gen, aux_head)
+        pl = None
+        if pose_head is not None:
+            pb = pose_batch(train_ds, pose_rng.integers(0, len(train_ds), cfg.batch_size), pose_rng,
+                            cfg.goal_pose_max_dist)
+            pl = F.mse_loss(pose_head(goal_tokens(model, pb["current"], pb["goal"])), pb["target"])
+            loss = loss + cfg.goal_pose_weight * pl
         opt.zero_grad(set_to_none=True)
         loss.backward()
         opt.step()
@@ -275,7 +305,8 @@ def train(cfg: TrainConfig, log=print) -> dict:
         bar.update(1)
         bar.set_postfix(loss=f"{loss.item():.4f}", diff=f"{fl.item():.4f}", dist=f"{dl.item():.2f}")
         vl = val_loss() if (step % cfg.val_every == 0 or step == cfg.steps) else float("nan")
-        writer.writerow([step, loss.item(), dl.item(), fl.item(), vl, sched.get_last_lr()[0], time.time() - t0])
+        writer.writerow([step, loss.item(), dl.item(), fl.item(), vl, sched.get_last_lr()[0], time.time() - t0]
+                        + ([pl.item()] if pl is not None else []))
         if step % cfg.save_every == 0 or step == cfg.steps:
             curve.flush()
             save_state()
@@ -288,7 +319,19 @@ def train(cfg: TrainConfig, log=print) -> dict:
             break
     bar.close()
     curve.close()
-    return {"step": step, "finished": not stopped_early, "elapsed_s": time.time() - t0}
+    summary = {"step": step, "finished": not stopped_early, "elapsed_s": time.time() - t0}
+    if pose_head is not None and not stopped_early and val_ds is not None:
+        # what the exported (EMA) token says of the goal's pose, per distance, on held-out views
+        ema.store(model.parameters())
+        ema.copy_to(model.parameters())
+        summary["goal_pose_by_distance"] = distance_report(model, pose_head, val_ds)
+        ema.restore(model.parameters())
+        _train_mode(model, frozen)
+        (out / "goal_pose_by_distance.json").write_text(json.dumps(summary["goal_pose_by_distance"], indent=1))
+        for r in summary["goal_pose_by_distance"]:
+            log(f"[train] goal pose, goals {r['steps_lo']}-{r['steps_hi']} steps ahead: median position error "
+                f"{r['median_pos_err_m']:.2f} m, bearing error {r['median_bearing_err_deg']:.0f} deg (n {r['n']})")
+    return summary
 
 
 def export(model, ema: EMAModel, cfg: TrainConfig, step: int) -> Path:
