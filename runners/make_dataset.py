@@ -55,6 +55,9 @@ def main(argv=None) -> int:
                     help="expert only: the alternatives' goals lie one per equal sector of this fan (deg; v4 180, v5 270)")
     ap.add_argument("--alt-goal-frames", action="store_true",
                     help="expert only: also render each alternative goal's view (v5: goal-conditioned samples)")
+    ap.add_argument("--alt-goal-clearance", type=float, default=None,
+                    help="expert only: the alternatives' goals lie at least this far (m, centre) from obstacles "
+                         "(default: the starts' and goals' 0.3; the planner needs 0.17)")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", default="data/sim_dataset_v2.npz")
     a = ap.parse_args(argv)
@@ -63,7 +66,7 @@ def main(argv=None) -> int:
                             max_steps_per_traj=a.steps or DataGenConfig.max_steps_per_traj)
     else:
         cfg = ExpertDataConfig(max_steps_per_traj=a.steps or ExpertDataConfig.max_steps_per_traj,
-                               alt_goals=a.alt_goals, alt_fov_deg=a.alt_fov, alt_goal_frames=a.alt_goal_frames)
+                               alt_goals=a.alt_goals, alt_fov_deg=a.alt_fov, alt_goal_frames=a.alt_goal_frames, alt_goal_clearance=a.alt_goal_clearance)
     seeds = list(range(a.seed, a.seed + a.rooms))
     parts: dict[int, dict] = {}
     t0 = time.time()

@@ -28,6 +28,7 @@ from odg.policy.expert_data import (
     expert_rollout,
     integrate,
     record_room_expert,
+    sector_goals,
 )
 from odg.policy.nomad import build_nomad
 from odg.policy.train import TrainConfig, _losses, prepare_model
@@ -99,6 +100,28 @@ def test_near_start_faces_an_obstacle_close_by():
         assert ROBOT.radius < c0 < 0.40
         ahead = pose[:2] + 0.15 * np.array([math.cos(pose[2]), math.sin(pose[2])])
         assert true_clearance(lay, ahead[None])[0] < c0  # facing it: clearance falls straight ahead
+
+
+def test_alternative_goal_clearance_admits_goals_as_close_as_the_trials_and_defaults_to_v5():
+    """alt_goal_clearance: every sector goal keeps that clearance (true polygons, not the raster),
+    some lie under the default 0.3 m; None draws exactly what the v5 data drew (= clearance)."""
+    lay = generate_office(5)
+    g = scene_grid(lay)
+    clear = inflated_costmap(g, robot_radius=0.17).clearance_m
+    poses = [np.array([x, y, a]) for x, y, a in np.random.default_rng(1).uniform([0.5, 0.5, -3], [5, 5, 3], (40, 3))]
+
+    def goals(cfg):
+        rng = np.random.default_rng(3)
+        return [q for p in poses for q in sector_goals(p, clear, g.origin_xy, g.resolution, rng, cfg)]
+
+    base = ExpertDataConfig(alt_goals=5, alt_fov_deg=270)
+    v5 = goals(base)
+    same = goals(replace(base, alt_goal_clearance=base.clearance))
+    assert [None if q is None else q.tolist() for q in v5] == [None if q is None else q.tolist() for q in same]
+    near = np.array([q for q in goals(replace(base, alt_goal_clearance=0.18)) if q is not None])
+    c = true_clearance(lay, near)
+    assert c.min() > 0.18 - g.resolution and (c < 0.3 - g.resolution).sum() >= 5
+    assert true_clearance(lay, np.array([q for q in v5 if q is not None])).min() > 0.3 - g.resolution
 
 
 @pytest.fixture(scope="module")

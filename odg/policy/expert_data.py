@@ -70,6 +70,9 @@ class ExpertDataConfig:
     alt_fov_deg: float = 180.0  # the alternatives' goals: one per equal sector of this fan about the heading
     alt_range: tuple[float, float] = (1.5, 3.0)  # m from the robot
     alt_goal_frames: bool = False  # v5: also render each alternative's goal view (goal-conditioned samples)
+    # the alternatives' goals: at least this far (centre) from obstacles; None = ``clearance`` (v5).
+    # The goal trials' goals need only the planner's r = 0.17 (8 of trials 500-539 lie under 0.3).
+    alt_goal_clearance: float | None = None
 
 
 def _plan(grid, a, b):
@@ -158,10 +161,11 @@ def add_clutter(layout: Layout, rng: np.random.Generator, cfg: ExpertDataConfig)
 def sector_goals(pose: np.ndarray, clear: np.ndarray, origin, res, rng: np.random.Generator,
                  cfg: ExpertDataConfig) -> list:
     """One free goal per sector of the half-plane ahead (``cfg.alt_goals`` equal sectors of
-    ±``alt_fov_deg``/2 about the heading), ``alt_range`` metres away; None where a sector has
-    none. Where the room is open, the routes to them part (left, ahead, right); in a corridor
+    ±``alt_fov_deg``/2 about the heading), ``alt_range`` metres away and at least
+    ``alt_goal_clearance`` from obstacles; None where a sector has none. Where the room is open, the routes to them part (left, ahead, right); in a corridor
     they all start along it: a fan only where the room offers one."""
     k = cfg.alt_goals
+    min_clear = cfg.clearance if cfg.alt_goal_clearance is None else cfg.alt_goal_clearance
     half = math.radians(cfg.alt_fov_deg) / 2
     edges = np.linspace(-half, half, k + 1)
     out = []
@@ -171,7 +175,7 @@ def sector_goals(pose: np.ndarray, clear: np.ndarray, origin, res, rng: np.rando
             a = pose[2] + rng.uniform(edges[j], edges[j + 1])
             d = rng.uniform(*cfg.alt_range)
             xy = pose[:2] + d * np.array([math.cos(a), math.sin(a)])
-            if clearance_at(clear, xy, origin, res) >= cfg.clearance:
+            if clearance_at(clear, xy, origin, res) >= min_clear:
                 goal = xy
                 break
         out.append(goal)
