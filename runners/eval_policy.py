@@ -21,8 +21,10 @@ a random free start, for ``--seconds`` of simulated time each:
   passes more of them goal-conditioned than masked (v4: 4/10 conditioned, 6/10 masked).
 
 Each goal trial's record holds its seed, driven positions, steps in contact, planned route length
-and the goal image's view depth (:func:`goal_view_depth`); the summary splits the passes by that
-depth (< :data:`GOAL_VIEW_NEAR_M`: the goal image looks at an obstacle) with Fisher's exact test.
+the goal image's view depth (:func:`goal_view_depth`) and the goal's clearance; the summary splits
+the passes by that depth (< :data:`GOAL_VIEW_NEAR_M`: the goal image looks at an obstacle) and by
+that clearance (< :data:`GOAL_CLEAR_NEAR_M`: closer to an obstacle than any training goal), each
+with Fisher's exact test.
 
 Prints a table and writes ``policy_eval.json`` (with the quality gates of :data:`GATES` and
 whether each holds), ``policy_eval.png`` (exploration) and ``goal_trials.png`` (every goal trial
@@ -178,6 +180,9 @@ def random_waypoints(layout, start, steps: int, seed: int, robot: RobotSpec, hol
 # v8's goal-trial plots, not searched over, and the split is
 # exploratory (README "Goals further ahead"); it changes no gate
 GOAL_VIEW_NEAR_M = 1.0
+# a goal closer than this (centre) to an obstacle lies where no training goal does: the expert data
+# draws its goals at ExpertDataConfig.clearance = 0.3 m or more (v5); the trials need the planner's 0.17
+GOAL_CLEAR_NEAR_M = 0.3
 
 
 def goal_view_depth(grid, xy, yaw: float, max_m: float = 15.0, step_m: float = 0.02) -> float:
@@ -194,7 +199,8 @@ def goal_view_depth(grid, xy, yaw: float, max_m: float = 15.0, step_m: float = 0
 
 def goal_trial_setup(seed: int) -> dict | None:
     """A goal trial's room, start pose (facing along the planned route), goal 2-3 m away, the
-    goal image's heading (the route's last leg) and the planned route; None if none is found."""
+    goal image's heading (the route's last leg), the planned route and the goal's clearance (m,
+    centre to the nearest obstacle); None if none is found."""
     rng = np.random.default_rng(seed)
     layout = generate_office(seed, split="val", density=0.05)
     start, grid, clear = _free_start(layout, rng)
@@ -213,8 +219,9 @@ def goal_trial_setup(seed: int) -> dict | None:
         return None
     gyaw = math.atan2(*(path[-1] - path[-4])[::-1])
     start[2] = math.atan2(*(path[min(6, len(path) - 1)] - path[0])[::-1])
+    row, col = grid.world_to_cell(goal[None])
     return {"layout": layout, "grid": grid, "start": start, "goal": goal, "goal_yaw": gyaw, "path": path,
-            "path_m": planned.length_m}
+            "path_m": planned.length_m, "goal_clearance_m": float(clear[row[0], col[0]])}
 
 
 def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec, use_goal: bool = True) -> dict | None:
@@ -252,7 +259,7 @@ def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec, us
     # distance), the steps in contact, and the driven positions (2 decimals, ~1 kB a trial)
     return {"start_dist_m": float(np.linalg.norm(start[:2] - goal)), "final_dist_m": final, "best_dist_m": best,
             "success": final <= 0.5, "seed": seed, "goal_view_depth_m": goal_view_depth(setup["grid"], goal, gyaw),
-            "path_m": setup["path_m"],
+            "path_m": setup["path_m"], "goal_clearance_m": setup["goal_clearance_m"],
             "contact_steps": contact_steps, "steps": len(xy) - 1, "goal_xy": goal.round(2).tolist(),
             "trajectory_xy": np.round(xy, 2).tolist()}
 
@@ -369,27 +376,28 @@ def summarize(rows: list[dict], goals: list[dict], masked: list[dict], seconds: 
             only_m = sum(ok(m) and not ok(c) for c, m in zip(goals, masked))
             summ[f"goal_{key}_only_conditioned"], summ[f"goal_{key}_only_masked"] = only_c, only_m
             summ[f"goal_{key}_mcnemar_p"] = float(binomtest(only_c, only_c + only_m).pvalue) if only_c + only_m else 1.0
-    if goals and all("goal_view_depth_m" in g for g in goals):
-        summ.update(_by_goal_view(goals, masked))
+    for tag, key, limit in (("view", "goal_view_depth_m", GOAL_VIEW_NEAR_M), ("clear", "goal_clearance_m", GOAL_CLEAR_NEAR_M)):
+        if goals and all(key in g for g in goals):
+            summ.update(_split_passes(goals, masked, [g[key] < limit for g in goals], tag))
     return summ
 
 
-def _by_goal_view(goals: list[dict], masked: list[dict]) -> dict:
-    """Passes split by whether the goal image looks at an obstacle within ``GOAL_VIEW_NEAR_M``, and
+def _split_passes(goals: list[dict], masked: list[dict], near: list[bool], tag: str) -> dict:
+    """Passes split by a per-trial flag (``view``: the goal image looks at an obstacle within
+    ``GOAL_VIEW_NEAR_M``; ``clear``: the goal lies within ``GOAL_CLEAR_NEAR_M`` of one), and
     Fisher's exact test of the goal-conditioned pass rate near against open (unit: a goal trial)."""
     from scipy.stats import fisher_exact
 
-    near = [g["goal_view_depth_m"] < GOAL_VIEW_NEAR_M for g in goals]
-    out = {"goal_view_near_trials": int(sum(near))}
+    out = {f"goal_{tag}_near_trials": int(sum(near))}
     for who, recs in (("", goals), ("masked_", masked)):
         if not recs:
             continue
         ok = [g["best_dist_m"] <= 0.5 for g in recs]
-        out[f"goal_{who}reached_view_near"] = int(sum(o for o, n in zip(ok, near) if n))
-        out[f"goal_{who}reached_view_open"] = int(sum(o for o, n in zip(ok, near) if not n))
-    a, n = out["goal_reached_view_near"], out["goal_view_near_trials"]
-    b, m = out["goal_reached_view_open"], len(goals) - n
-    out["goal_view_fisher_p"] = float(fisher_exact([[a, n - a], [b, m - b]]).pvalue) if n and m else float("nan")
+        out[f"goal_{who}reached_{tag}_near"] = int(sum(o for o, n in zip(ok, near) if n))
+        out[f"goal_{who}reached_{tag}_open"] = int(sum(o for o, n in zip(ok, near) if not n))
+    a, n = out[f"goal_reached_{tag}_near"], out[f"goal_{tag}_near_trials"]
+    b, m = out[f"goal_reached_{tag}_open"], len(goals) - n
+    out[f"goal_{tag}_fisher_p"] = float(fisher_exact([[a, n - a], [b, m - b]]).pvalue) if n and m else float("nan")
     return out
 
 
@@ -406,10 +414,11 @@ def resummarize(path: str, seed: int = 0) -> int:
     p = Path(path)
     d = json.loads((p / "policy_eval.json" if p.is_dir() else p).read_text())
     old = d["summary"]
-    for i, g in enumerate(d["goals"]):  # records before the goal-view field: recompute it from the trial's seed
-        if "goal_view_depth_m" not in g:  # (500 + --seed + i: such archives hold every trial they asked for)
-            setup = goal_trial_setup(g.get("seed", 500 + seed + i))
+    for i, g in enumerate(d["goals"]):  # records before the goal-view/clearance fields: recompute from the trial's seed
+        if "goal_view_depth_m" not in g or "goal_clearance_m" not in g:  # (500 + --seed + i: such archives hold
+            setup = goal_trial_setup(g.get("seed", 500 + seed + i))    # every trial they asked for)
             g["goal_view_depth_m"] = goal_view_depth(setup["grid"], setup["goal"], setup["goal_yaw"])
+            g["goal_clearance_m"] = setup["goal_clearance_m"]
     try:
         summ = summarize(d["rooms"], d["goals"], d.get("goals_masked", []), seconds=old["seconds"],
                          checkpoint=old["checkpoint"], threads=old.get("threads"))

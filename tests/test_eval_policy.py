@@ -57,6 +57,11 @@ def test_goal_trial_control_masks_the_goal(ep, monkeypatch, use_goal):
     setup = ep.goal_trial_setup(500)
     assert res["seed"] == 500 and res["goal_xy"] == setup["goal"].round(2).tolist()
     assert res["goal_view_depth_m"] == ep.goal_view_depth(setup["grid"], setup["goal"], setup["goal_yaw"])
+    from tests.test_training import true_clearance  # exact polygons, not the raster
+
+    assert res["goal_clearance_m"] == setup["goal_clearance_m"]
+    c = true_clearance(setup["layout"], setup["goal"][None])[0]
+    assert abs(setup["goal_clearance_m"] - c) <= 1.5 * setup["grid"].resolution, (setup["goal_clearance_m"], c)
 
 
 def _room(collisions, contact_steps, contact_s, dist, spread=0.2):
@@ -127,3 +132,11 @@ def test_passes_split_by_goal_view_with_fisher_exact_test(ep):
     assert s["goal_view_fisher_p"] == fisher_exact([[1, 2], [3, 1]]).pvalue
     assert "goal_view_near_trials" not in ep.summarize([], [{k: v for k, v in g.items() if k != "goal_view_depth_m"}
                                                             for g in goals], [], 60.0, "x.pth", 1)
+    # the same split by the goal's clearance (< 0.3 m, the data's goal clearance, is near)
+    for g, c in zip(goals, (0.2, 0.5, 0.25, 0.29, 0.3, 1.0, 0.1)):
+        g["goal_clearance_m"] = c
+    s = ep.summarize([], goals, masked, seconds=60.0, checkpoint="x.pth", threads=1)
+    assert s["goal_clear_near_trials"] == 4  # trials 0, 2, 3, 6
+    assert (s["goal_reached_clear_near"], s["goal_reached_clear_open"]) == (2, 2)
+    assert s["goal_clear_fisher_p"] == fisher_exact([[2, 2], [2, 1]]).pvalue
+    assert s["goal_view_fisher_p"] == fisher_exact([[1, 2], [3, 1]]).pvalue  # unchanged
