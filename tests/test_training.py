@@ -201,6 +201,8 @@ def test_resumed_training_equals_training_in_one_go(tiny_dataset, tmp_path, extr
     for k in (1, 2):
         s = train(cfg("resumed", max_minutes=1e-9), **QUIET)  # budget used up after every step
         assert s["step"] == k and not s["finished"]
+    with open(tmp_path / "resumed" / "curve.csv", "a") as f:  # a run killed past its last save had flushed these
+        f.write("3,9,9,9,,9,9\n4,9,9,9,,9,9\n")
     s = train(cfg("resumed"), **QUIET)
     assert s["step"] == 5 and s["finished"]
 

@@ -178,7 +178,7 @@ def pretrain(cfg: GoalPretrainConfig, log=print) -> dict:
 
     from odg.policy.checkpoint import load_into, load_state_dict_file, read_sidecar, save_nomad
     from odg.policy.nomad import build_nomad
-    from odg.policy.train import _goal_modules, _split, prepare_model
+    from odg.policy.train import _goal_modules, _split, prepare_model, truncate_curve
 
     torch.set_num_threads(cfg.threads)
     out = Path(cfg.out_dir)
@@ -221,6 +221,8 @@ def pretrain(cfg: GoalPretrainConfig, log=print) -> dict:
         log(f"[goal_pose] resumed from {state_path} at step {step}")
     curve_path = out / "curve.csv"
     new_curve = step == 0 or not curve_path.exists()
+    if not new_curve:
+        truncate_curve(curve_path, step)
     curve = open(curve_path, "w" if new_curve else "a", newline="")
     writer = csv.writer(curve)
     if new_curve:

@@ -115,6 +115,16 @@ def _train_mode(model, frozen: list[torch.nn.Module]) -> None:
         m.eval()
 
 
+def truncate_curve(path: Path, step: int) -> int:
+    """Drop the rows of a resumed run's ``curve.csv`` past the saved ``step`` (a run killed between
+    two saves has flushed rows that its resume trains again); returns how many were dropped."""
+    lines = path.read_text().splitlines(keepends=True)
+    keep = lines[:1] + [ln for ln in lines[1:] if ln.strip() and int(ln.split(",", 1)[0]) <= step]
+    if len(keep) != len(lines):
+        path.write_text("".join(keep))
+    return len(lines) - len(keep)
+
+
 def _split(traj_ids: np.ndarray, val_fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
     ids = np.unique(traj_ids)
     rng = np.random.default_rng(seed)
@@ -251,6 +261,8 @@ def train(cfg: TrainConfig, log=print) -> dict:
 
     curve_path = out / "curve.csv"
     new_curve = not curve_path.exists() or step == 0
+    if not new_curve:
+        truncate_curve(curve_path, step)
     curve = open(curve_path, "w" if new_curve else "a", newline="")
     writer = csv.writer(curve)
     if new_curve:
