@@ -3,6 +3,7 @@
     python runners/eval_policy.py --rooms 20 --seconds 60 [--checkpoint PATH] [--out DIR] [--masked-goal-control]
     python runners/eval_policy.py --resummarize docs/results/policy_eval_v5   # summary + gates from the archive
     python runners/eval_policy.py --resummarize DIR --seed 10                # an archive made with --seed 10
+    python runners/eval_policy.py --compare DIR_A DIR_B    # two checkpoints on the same goal trials: exact McNemar
 
 On ``--rooms`` procedurally generated offices of the ``val`` split (never seen in training), from
 a random free start, for ``--seconds`` of simulated time each:
@@ -277,10 +278,15 @@ def main(argv=None) -> int:
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--out", default="outputs/policy_eval")
     ap.add_argument("--resummarize", metavar="DIR", help="only print the summary and gates of an archived run")
+    ap.add_argument("--compare", nargs=2, metavar=("DIR_A", "DIR_B"),
+                    help="only compare two archived runs' goal-conditioned passes, paired by trial seed")
     a = ap.parse_args(argv)
     with user_errors():
         if a.resummarize:
             return resummarize(a.resummarize, a.seed)
+        if a.compare:
+            print(json.dumps(compare(*a.compare, seed=a.seed)))
+            return 0
         torch.set_num_threads(a.threads)
         robot = RobotSpec()
         runner = PolicyRunner(load_nomad(a.checkpoint), max_v=robot.max_v, rate_hz=RATE)
@@ -426,6 +432,29 @@ def resummarize(path: str, seed: int = 0) -> int:
         raise OdgError(f"{path}: its records lack {e} (written by an older eval_policy.py)") from None
     _print(summ, check_gates(summ))
     return 0
+
+
+def compare(path_a: str, path_b: str, seed: int = 0) -> dict:
+    """Two archived runs' goal-conditioned passes (within 0.5 m) on the trials both drove, paired by
+    the trial's seed (unit: one goal trial, the same room, start and goal), with the exact McNemar
+    test (a two-sided binomial test on the discordant pairs). ``seed``: the ``--seed`` of archives
+    whose records do not store theirs."""
+    from scipy.stats import binomtest
+
+    def passes(path: str) -> dict[int, bool]:
+        p = Path(path)
+        d = json.loads((p / "policy_eval.json" if p.is_dir() else p).read_text())
+        return {int(g.get("seed", 500 + seed + i)): g["best_dist_m"] <= 0.5 for i, g in enumerate(d["goals"])}
+
+    a, b = passes(path_a), passes(path_b)
+    both = sorted(set(a) & set(b))
+    if not both:
+        raise OdgError(f"{path_a} and {path_b} share no goal trial (seeds)")
+    only_a = sum(a[s] and not b[s] for s in both)
+    only_b = sum(b[s] and not a[s] for s in both)
+    return {"a": path_a, "b": path_b, "trials": len(both), "seeds": [both[0], both[-1]],
+            "a_passes": sum(a[s] for s in both), "b_passes": sum(b[s] for s in both), "only_a": only_a,
+            "only_b": only_b, "mcnemar_p": float(binomtest(only_a, only_a + only_b).pvalue) if only_a + only_b else 1.0}
 
 
 def _plot(rows, path: Path, n: int = 6) -> None:

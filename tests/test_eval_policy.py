@@ -140,3 +140,22 @@ def test_passes_split_by_goal_view_with_fisher_exact_test(ep):
     assert (s["goal_reached_clear_near"], s["goal_reached_clear_open"]) == (2, 2)
     assert s["goal_clear_fisher_p"] == fisher_exact([[2, 2], [2, 1]]).pvalue
     assert s["goal_view_fisher_p"] == fisher_exact([[1, 2], [3, 1]]).pvalue  # unchanged
+
+
+def test_compare_pairs_two_runs_by_trial_seed_with_exact_mcnemar(ep, tmp_path, capsys):
+    from scipy.stats import binomtest
+
+    def archive(name, bests, seeds):
+        d = tmp_path / name
+        d.mkdir()
+        goals = [{"seed": s, "best_dist_m": b} for s, b in zip(seeds, bests)]
+        (d / "policy_eval.json").write_text(json.dumps({"goals": goals}))
+        return str(d)
+
+    a = archive("a", [0.3, 0.2, 0.9, 0.4, 0.1, 0.6], [500, 501, 502, 503, 504, 505])
+    b = archive("b", [0.9, 0.8, 0.3, 0.9, 0.2, 0.9, 0.1], [505, 504, 503, 502, 501, 500, 506])  # order differs, 506 unpaired
+    r = ep.compare(a, b)
+    # pairs by seed: 500 (pass, fail) 501 (pass, pass) 502 (fail, fail) 503 (pass, pass) 504 (pass, fail) 505 (fail, fail)
+    assert (r["trials"], r["a_passes"], r["b_passes"], r["only_a"], r["only_b"]) == (6, 4, 2, 2, 0)
+    assert r["mcnemar_p"] == binomtest(2, 2).pvalue == 0.5
+    assert ep.main(["--compare", a, b]) == 0 and json.loads(capsys.readouterr().out)["only_a"] == 2
