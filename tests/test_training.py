@@ -396,7 +396,9 @@ def test_goal_pose_loss_trains_the_goal_encoder_from_a_fitted_head_and_stays_out
     assert [(r["steps_lo"], r["steps_hi"]) for r in rep] == [(0, 20), (20, 40), (40, 60), (60, 80)]
     assert rep[0]["n"] > 0 and np.isfinite(rep[0]["median_pos_err_m"])
     assert (tmp_path / "b" / "goal_pose_by_distance.json").exists()
-    with pytest.raises(ValueError, match="freeze_goal_encoder"):
+    from odg.errors import OdgError
+
+    with pytest.raises(OdgError, match="freeze_goal_encoder"):
         train(TrainConfig(out_dir=str(tmp_path / "c"), export=str(tmp_path / "c.pth"), steps=1,
                           goal_pose_weight=1.0, freeze_goal_encoder=True, **base), **QUIET)
 

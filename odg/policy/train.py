@@ -33,6 +33,7 @@ from diffusers.optimization import get_scheduler
 from diffusers.training_utils import EMAModel
 from tqdm import tqdm
 
+from odg.errors import OdgError
 from odg.policy.checkpoint import load_into, load_state_dict_file, save_nomad
 from odg.policy.dataset import SampleSpec, TrajectoryDataset, normalize_images
 from odg.policy.goal_pose import GoalPoseHead, distance_report, fit_pose_head, goal_tokens, pose_batch
@@ -202,7 +203,7 @@ def train(cfg: TrainConfig, log=print) -> dict:
     torch.manual_seed(cfg.seed)
     model = prepare_model(build_nomad(**cfg.arch), cfg.recipe)
     if cfg.goal_pose_weight > 0 and cfg.freeze_goal_encoder:
-        raise ValueError("goal_pose_weight trains the goal encoder; it cannot be combined with freeze_goal_encoder")
+        raise OdgError("goal_pose_weight trains the goal encoder; it cannot be combined with freeze_goal_encoder=true")
     frozen = _goal_modules(model) if cfg.freeze_goal_encoder else []
     for p in (p for m in frozen for p in m.parameters()):
         p.requires_grad_(False)
