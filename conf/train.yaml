@@ -14,6 +14,9 @@
 # as nomad_sim_v5 until it passes runners/eval_policy.py's gates. goal_alternatives 0.5, not 1: the
 # other half keep their own route's goal frames 0-40 steps ahead, the only samples that show the
 # approach to a goal close by. steps 6000: what one 85-min sitting holds at ~1.4 it/s. Other checkpoints:
+#   v11: dataset=data/sim_dataset_v10.npz init_from=odg/assets/nomad_sim_v8.pth freeze_goal_encoder=true goal_alternatives=0.5 steps=2500 threads=1 out_dir=checkpoints/train_v11 export=checkpoints/train_v11/nomad_sim_v11.pth
+#       (v11's dataset, the v5 data with the alternatives' goals down to 0.18 m from obstacles: python runners/make_dataset.py --recipe expert --rooms 128 --alt-goals 5 --alt-fov 270 --alt-goal-frames --alt-goal-clearance 0.18 --out data/sim_dataset_v10.npz)
+#   v10: init_from=odg/assets/nomad_sim_v8.pth goal_alternatives=0.5 goal_pose_weight=0.5 goal_pose_max_dist=60 steps=2500 threads=1 out_dir=checkpoints/train_v10 export=checkpoints/train_v10/nomad_sim_v10.pth
 #   v9: init_from=checkpoints/goal_pose_v8d60/nomad_goal_pose.pth freeze_goal_encoder=true goal_alternatives=0.5 steps=2500 threads=2 out_dir=checkpoints/train_v9 export=checkpoints/train_v9/nomad_sim_v9.pth
 #       (v9's init_from: python runners/pretrain_goal.py init_from=checkpoints/train_v8/nomad_sim_v8.pth max_dist=60 steps=3000 out_dir=checkpoints/goal_pose_v8d60 export=checkpoints/goal_pose_v8d60/nomad_goal_pose.pth)
 #   v8: init_from=checkpoints/train_v7/nomad_sim_v7.pth freeze_goal_encoder=true goal_alternatives=0.5 steps=2500 threads=2 out_dir=checkpoints/train_v8 export=checkpoints/train_v8/nomad_sim_v8.pth

@@ -136,3 +136,20 @@ def test_the_v8_candidate_is_the_pose_pretrained_goal_encoder_run():
     goal = [k for k in v8_sd if k.startswith("vision_encoder.goal_encoder.")]
     assert goal and any(not (v8_sd[k] == v5_sd[k]).all() for k in goal)
     assert (v8_sd["vision_encoder.obs_encoder._conv_stem.weight"] != v5_sd["vision_encoder.obs_encoder._conv_stem.weight"]).any()
+
+
+def test_the_v10_candidate_is_the_goal_pose_loss_run():
+    """policy=nomad_sim_v10 loads strictly and is what its sidecar says: 2,500 steps from v8's
+    export with the goal encoder trained under the goal-pose loss (not frozen); its goal encoder
+    differs from v8's, and the sidecar keeps the held-out per-distance pose report."""
+    v10, meta = _policy("nomad_sim_v10")
+    assert v10.checkpoint == str(ROOT / "odg" / "assets" / "nomad_sim_v10.pth")
+    tc = meta["train_config"]
+    assert meta["trained_steps"] == 2500 and not tc["freeze_goal_encoder"] and tc["goal_pose_weight"] == 0.5
+    assert tc["goal_pose_max_dist"] == 60 and tc["goal_alternatives"] == 0.5
+    assert tc["dataset"].endswith("sim_dataset_v5.npz") and tc["init_from"].endswith("nomad_sim_v8.pth")
+    assert [(r["steps_lo"], r["steps_hi"]) for r in meta["goal_pose_by_distance"]][:3] == [(0, 20), (20, 40), (40, 60)]
+    load_nomad(v10.checkpoint)  # strict
+    v10_sd, v8_sd = load_state_dict_file(v10.checkpoint), load_state_dict_file(ROOT / "odg/assets/nomad_sim_v8.pth")
+    goal = [k for k in v10_sd if k.startswith("vision_encoder.goal_encoder.")]
+    assert goal and any(not (v10_sd[k] == v8_sd[k]).all() for k in goal)

@@ -1,0 +1,9 @@
+# The v10 candidate (not the default): v8's weights, then 2,500 steps of the v5 recipe with the goal
+# encoder trained and the goal-pose loss of runners/pretrain_goal.py kept on beside the official loss
+# (goal_pose_weight 0.5, own-route goals 0-60 steps ahead; conf/train.yaml's v10 line).
+# runners/eval_policy.py: docs/results/policy_eval_v10/ (README "Goals closer to an obstacle ...").
+defaults:
+  - nomad_sim
+  - _self_
+name: nomad_sim_v10
+checkpoint: ${odg_asset:nomad_sim_v10.pth}
