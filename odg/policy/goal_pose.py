@@ -178,7 +178,7 @@ def pretrain(cfg: GoalPretrainConfig, log=print) -> dict:
 
     from odg.policy.checkpoint import load_into, load_state_dict_file, read_sidecar, save_nomad
     from odg.policy.nomad import build_nomad
-    from odg.policy.train import _goal_modules, _split, prepare_model, truncate_curve
+    from odg.policy.train_common import _goal_modules, _split, prepare_model, truncate_curve
 
     torch.set_num_threads(cfg.threads)
     out = Path(cfg.out_dir)
