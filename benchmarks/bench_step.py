@@ -39,6 +39,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from _results import add_json_argument, check_writable, write_results  # noqa: E402
 
+from odg.config import policy_checkpoint  # noqa: E402
 from odg.control.pd import pd_control  # noqa: E402
 from odg.guidance.base import GuidanceTarget  # noqa: E402
 from odg.guidance.direction import DirectionGuidance  # noqa: E402
@@ -241,7 +242,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=30)
     ap.add_argument("--threads", type=int, default=1)
-    ap.add_argument("--checkpoint", default=str(ROOT / "odg/assets/nomad_sim.pth"))
+    ap.add_argument("--checkpoint", default=str(policy_checkpoint()), help="default: policy=nomad_sim's")
     ap.add_argument("--engines", default=",".join(ENGINES), help="comma-separated subset of " + ",".join(ENGINES))
     ap.add_argument("--profile", action="store_true", help="also print a torch.profiler table")
     add_json_argument(ap, __file__)

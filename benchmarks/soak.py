@@ -58,7 +58,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--env", default="noobs", help="an env config name (conf/env or --searchpath)")
     ap.add_argument("--searchpath", default=None, help="a user config dir for hydra.searchpath")
     ap.add_argument("--budget", type=float, default=1.0, help="episode.time_budget_s")
-    ap.add_argument("--checkpoint", default=None, help="default: the shipped odg/assets/nomad_sim.pth")
+    ap.add_argument("--checkpoint", default=None, help="default: policy=nomad_sim's")
     ap.add_argument("--methods", default=",".join(METHODS), help="comma-separated, cycled")
     ap.add_argument("--no-plot", action="store_true", help="skip trajectory.png")
     ap.add_argument("--out", default=None, help="keep the run dirs here (default: a temp dir, removed)")

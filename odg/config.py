@@ -35,6 +35,13 @@ def register_resolvers() -> None:
 
 register_resolvers()
 
+
+def policy_checkpoint(name: str = "nomad_sim") -> Path:
+    """The checkpoint ``conf/policy/<name>.yaml`` names (default: the shipped ``policy=nomad_sim``),
+    so the runners' and benchmarks' defaults follow the config rather than a file name of their own."""
+    cfg = OmegaConf.load(CONF_DIR / "policy" / f"{name}.yaml")  # every option names its own checkpoint
+    return Path(OmegaConf.to_container(cfg, resolve=True)["checkpoint"])
+
 # keys that do not change an episode's result (excluded from its hash)
 NON_RESULT_KEYS = ("hydra", "logger", "resume", "plot", "video", "sweep_name")
 # groups added after records existed, whose default option changes nothing: left out of the hash

@@ -48,11 +48,12 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from odg.cli import user_errors  # noqa: E402
+from odg.config import policy_checkpoint  # noqa: E402
 from odg.control.pd import pd_control  # noqa: E402
 from odg.errors import OdgError  # noqa: E402
 from odg.planning.global_planner import inflated_costmap, plan_path  # noqa: E402
 from odg.policy.checkpoint import load_nomad  # noqa: E402
-from odg.policy.datagen import sample_free_cell  # noqa: E402
+from odg.policy.datagen import clearance_at, sample_free_cell  # noqa: E402
 from odg.policy.expert_data import expert_command  # noqa: E402
 from odg.policy.preprocess import transform_frames  # noqa: E402
 from odg.policy.runtime import PolicyRunner  # noqa: E402
@@ -220,9 +221,8 @@ def goal_trial_setup(seed: int) -> dict | None:
         return None
     gyaw = math.atan2(*(path[-1] - path[-4])[::-1])
     start[2] = math.atan2(*(path[min(6, len(path) - 1)] - path[0])[::-1])
-    row, col = grid.world_to_cell(goal[None])
     return {"layout": layout, "grid": grid, "start": start, "goal": goal, "goal_yaw": gyaw, "path": path,
-            "path_m": planned.length_m, "goal_clearance_m": float(clear[row[0], col[0]])}
+            "path_m": planned.length_m, "goal_clearance_m": clearance_at(clear, goal, grid.origin_xy, grid.resolution)}
 
 
 def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec, use_goal: bool = True) -> dict | None:
@@ -267,7 +267,7 @@ def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec, us
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--checkpoint", default=str(ROOT / "odg/assets/nomad_sim.pth"))
+    ap.add_argument("--checkpoint", default=str(policy_checkpoint()), help="default: policy=nomad_sim's")
     ap.add_argument("--rooms", type=int, default=20)
     ap.add_argument("--seconds", type=float, default=60.0)
     ap.add_argument("--goal-trials", type=int, default=10)

@@ -34,6 +34,7 @@ from eval_policy import GOAL_CLEAR_NEAR_M, GOAL_VIEW_NEAR_M, goal_trial_setup, g
 from odg.cli import user_errors  # noqa: E402
 from odg.errors import OdgError  # noqa: E402
 from odg.planning.global_planner import inflated_costmap  # noqa: E402
+from odg.policy.datagen import clearance_at  # noqa: E402
 from odg.policy.expert_data import ExpertDataConfig, _plan, add_clutter, sector_goals  # noqa: E402
 from odg.sim.groundtruth import scene_grid  # noqa: E402
 from odg.sim.procgen import generate_office  # noqa: E402
@@ -50,11 +51,6 @@ def describe(clear: np.ndarray, view: np.ndarray) -> dict:
         out.update({"clearance_q10_50_90_m": q(clear),
                     "share_clear_near": float(np.mean(clear < GOAL_CLEAR_NEAR_M)) if len(clear) else float("nan")})
     return out
-
-
-def _at(clear: np.ndarray, grid, xy) -> float:
-    row, col = grid.world_to_cell(np.asarray(xy, float)[None])
-    return float(clear[row[0], col[0]])
 
 
 def measure(data: str, trials: int, rooms: int, views: int, alt_goal_clearance: float | None, seed: int = 0) -> dict:
@@ -83,7 +79,7 @@ def measure(data: str, trials: int, rooms: int, views: int, alt_goal_clearance: 
                 path = None if g is None else _plan(grid, poses[i, :2], g)
                 if path is None or len(path) < 4:
                     continue
-                alt_clear.append(_at(clear, grid, path[-1]))
+                alt_clear.append(clearance_at(clear, path[-1], grid.origin_xy, grid.resolution))
                 alt_view.append(goal_view_depth(grid, path[-1], math.atan2(*(path[-1] - path[-4])[::-1])))
     tc = np.array([t["goal_clearance_m"] for t in per_trial])
     tv = np.array([t["goal_view_depth_m"] for t in per_trial])

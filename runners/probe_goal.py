@@ -64,7 +64,8 @@ def main(argv=None) -> int:
         from odg.policy.dataset import SampleSpec, TrajectoryDataset
         from odg.policy.goal_probe import probe_view, summarize_probe
         from odg.policy.sampler import DiffusionSampler
-        from odg.policy.train import TrainConfig, _split
+        from odg.policy.train import TrainConfig
+        from odg.policy.train_common import _split
 
         torch.set_num_threads(a.threads)
         if not Path(a.dataset).exists():

@@ -45,7 +45,7 @@ def test_goal_trial_control_masks_the_goal(ep, monkeypatch, use_goal):
 
     monkeypatch.setattr(ep, "encode", spy)
     robot = RobotSpec()
-    runner = PolicyRunner(load_nomad(ROOT / "odg" / "assets" / "nomad_sim.pth"), max_v=robot.max_v, rate_hz=ep.RATE)
+    runner = PolicyRunner(load_nomad(ROOT / "odg" / "assets" / "nomad_sim_v10.pth"), max_v=robot.max_v, rate_hz=ep.RATE)
     res = ep.goal_reach(runner, 500, 3, robot, use_goal=use_goal)
     assert res is not None and 2.0 <= res["start_dist_m"] <= 3.0
     assert res["best_dist_m"] <= res["start_dist_m"] + 0.31 * 3 / ep.RATE + 1e-6  # 3 steps at <= max_v

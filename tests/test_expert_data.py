@@ -31,7 +31,8 @@ from odg.policy.expert_data import (
     sector_goals,
 )
 from odg.policy.nomad import build_nomad
-from odg.policy.train import TrainConfig, _losses, prepare_model
+from odg.policy.train import TrainConfig, _losses
+from odg.policy.train_common import prepare_model
 from odg.sim.groundtruth import scene_grid
 from odg.sim.procgen import generate_office
 from odg.sim.world import RobotSpec

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 from conftest import ROOT, run_cli
 
+from odg.config import policy_checkpoint
 from odg.policy.checkpoint import load_nomad, load_state_dict_file, read_sidecar
 
-CKPT = ROOT / "odg" / "assets" / "nomad_sim.pth"
+CKPT = ROOT / "odg" / "assets" / "nomad_sim_v10.pth"  # the default policy=nomad_sim since the v10 swap
+V1 = ROOT / "odg" / "assets" / "nomad_sim.pth"  # the default before it, pinned as policy=nomad_sim_v1
 
 
 def test_shipped_checkpoint_loads_strictly_and_is_small():
@@ -40,16 +42,17 @@ def test_default_run_uses_the_shipped_policy(tmp_path):
 
 def test_shipped_policy_explores_without_touching_anything(tmp_path):
     """Behaviour, not format: unguided NoMaD (goal masked) with the shipped weights, 15 s in the
-    paper's noobs office from path 1's start, seed 0. Measured (seeds 0, 1, 2): it drives at full
-    speed (4.65 m path in 15 s) almost straight (4.58-4.60 m from the start) and never touches
-    anything (contact 0 s). Random weights of the same architecture: 4.05 m of path but ends
-    0.43 m from the start, in contact 1.13 s (7.6 %). Thresholds: half the measured distance and
-    straightness, contact under 5 % of the time."""
+    paper's noobs office from path 1's start, seed 1. Measured with v10 (seeds 1, 2): 4.01 / 4.06 m
+    of path in 15 s, ending 3.32 / 3.48 m from the start, never touching anything (contact 0 s);
+    seed 0's route runs onto path 1's goal and stops there at 10.25 s (2.80 m), so it is not the
+    seed tested. (v1, seeds 0-2: 4.65 m, 4.58-4.60 m away.) Random weights of the same
+    architecture: 4.05 m of path but ends 0.43 m from the start, in contact 1.13 s (7.6 %).
+    Thresholds: half the measured distance and straightness, contact under 5 % of the time."""
     import json
 
     import numpy as np
 
-    r = run_cli(["run.py", "method=nomad", "env=noobs", "path=1", "seed=0", "episode.time_budget_s=15", "plot=false",
+    r = run_cli(["run.py", "method=nomad", "env=noobs", "path=1", "seed=1", "episode.time_budget_s=15", "plot=false",
                  f"hydra.run.dir={tmp_path}"])
     assert r.returncode == 0, r.stderr
     rec = json.loads((tmp_path / "episode.json").read_text())
@@ -58,8 +61,8 @@ def test_shipped_policy_explores_without_touching_anything(tmp_path):
     traj = np.asarray(rec["trajectory"])[:, :2]
     path_m = float(np.hypot(*np.diff(traj, axis=0).T).sum())
     away_m = float(np.hypot(*(traj[-1] - traj[0])))
-    assert path_m >= 2.3, f"the policy drove only {path_m:.2f} m in 15 s (measured 4.65 m)"
-    assert away_m >= 2.3 and away_m >= 0.5 * path_m, f"ended {away_m:.2f} m from the start after {path_m:.2f} m"
+    assert path_m >= 2.0, f"the policy drove only {path_m:.2f} m in 15 s (measured 4.01 m)"
+    assert away_m >= 1.6 and away_m >= 0.5 * path_m, f"ended {away_m:.2f} m from the start after {path_m:.2f} m"
     assert rec["contact_time_s"] / rec["sim_time_s"] < 0.05, rec["contact_time_s"]
 
 
@@ -76,11 +79,16 @@ def _policy(name: str):
 
 
 def test_named_policies_point_at_their_checkpoints():
-    """policy=nomad_sim_v1 stays pinned to the v1 weights (today's default); the v2 candidate
-    loads strictly and is the DART-data, fast-recipe run its sidecar says."""
-    v1, _ = _policy("nomad_sim_v1")
+    """The default policy=nomad_sim is v10's file; policy=nomad_sim_v1 stays pinned to the v1
+    weights (the default before the swap, 4,000 eager steps); the v2 candidate loads strictly and
+    is the DART-data, fast-recipe run its sidecar says."""
+    default, _ = _policy("nomad_sim")
+    v1, v1_meta = _policy("nomad_sim_v1")
     v2, meta = _policy("nomad_sim_v2")
-    assert v1.checkpoint == str(CKPT)
+    assert default.checkpoint == str(CKPT) and v1.checkpoint == str(V1)
+    assert policy_checkpoint() == CKPT and policy_checkpoint("nomad_sim_v1") == V1  # the runners' default
+    assert v1_meta["trained_steps"] == 4000 and v1_meta["arch"] == read_sidecar(CKPT)["arch"]
+    load_nomad(v1.checkpoint)  # strict
     assert v2.checkpoint == str(ROOT / "odg" / "assets" / "nomad_sim_v2.pth")
     assert meta["trained_steps"] == 3500 and meta["train_config"]["recipe"] == "fast"
     assert meta["train_config"]["dataset"].endswith("sim_dataset_v2.npz")

@@ -331,7 +331,8 @@ def test_goal_aux_head_weighs_goal_conditioned_samples_only_and_stays_out_of_the
 
     from odg.policy.checkpoint import load_state_dict_file
     from odg.policy.nomad import build_nomad
-    from odg.policy.train import GoalAuxHead, _losses, prepare_model
+    from odg.policy.train import GoalAuxHead, _losses
+    from odg.policy.train_common import prepare_model
 
     path, _ = tiny_dataset
     d = np.load(path)
@@ -370,7 +371,7 @@ def test_goal_pose_loss_trains_the_goal_encoder_from_a_fitted_head_and_stays_out
     from odg.policy.checkpoint import load_state_dict_file
     from odg.policy.goal_pose import GoalPoseHead, fit_pose_head
     from odg.policy.nomad import build_nomad
-    from odg.policy.train import prepare_model
+    from odg.policy.train_common import prepare_model
 
     path, _ = tiny_dataset
     d = np.load(path)

@@ -1,6 +1,6 @@
 # The first sim checkpoint (4,000 steps on 64 rooms of pure-pursuit data, odg/policy/datagen.py).
-# It is today's nomad_sim (the v2 candidate did not pass runners/eval_policy.py's gates); this
-# name stays pinned to it so that tables made with it replay after a future swap.
+# It was nomad_sim until the v10 swap; this name stays pinned to it so that the tables made with it
+# (every docs/results/ archive older than the swap) replay: append policy=nomad_sim_v1.
 defaults:
   - nomad_sim
   - _self_

@@ -59,7 +59,7 @@ class GoalPoseHead(torch.nn.Module):
 
 def goal_tokens(model, current: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
     """The NoMaD goal token (B, D) of uint8 current frames and goal frames (B, H, W, 3), for a
-    model in the ``fast`` recipe's channels-last layout (:func:`odg.policy.train.prepare_model`)."""
+    model in the ``fast`` recipe's channels-last layout (:func:`odg.policy.train_common.prepare_model`)."""
     cur, gl = (normalize_images(x).contiguous(memory_format=torch.channels_last) for x in (current, goal))
     return model.vision_encoder.encode_obsgoal(cur, gl).squeeze(1)
 

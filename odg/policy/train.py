@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import csv
 import json
-import math
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -38,7 +37,7 @@ from odg.policy.checkpoint import load_into, load_state_dict_file, save_nomad
 from odg.policy.dataset import SampleSpec, TrajectoryDataset, normalize_images
 from odg.policy.goal_pose import GoalPoseHead, distance_report, fit_pose_head, goal_tokens, pose_batch
 from odg.policy.nomad import build_nomad
-from odg.policy.train_common import _goal_modules, _split, _train_mode, prepare_model, truncate_curve  # noqa: F401
+from odg.policy.train_common import _goal_modules, _split, _train_mode, prepare_model, truncate_curve
 
 
 @dataclass
