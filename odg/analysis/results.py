@@ -108,8 +108,9 @@ def _without(node: dict, keys) -> dict:
 
 
 def condition_of(record: dict) -> str:
-    """Hash of an episode's config without the method-defining keys (env, path, seed, episode
-    rules, odometry noise, policy, ...): two methods' episodes pair iff their conditions match.
+    """Hash of an episode's config without the method-defining keys (:data:`_METHOD_KEYS`): two
+    methods' episodes pair iff their conditions match (env, path, seed, episode rules, odometry
+    noise, policy, ... are all in it, so episodes of two checkpoints never pair in one table).
     The onboard BEV (``mapper.bev``) counts as the method's; the overhead mapping does not."""
     import hashlib
     import json
