@@ -20,6 +20,23 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from odg.cli import user_errors  # noqa: E402
 
 
+def provenance_note(loaded: tuple[list[dict], list[dict]], labels: tuple[str, str]) -> str:
+    """What else differed between the two runs besides the policy (records' ``provenance``):
+    each is a possible cause of a difference the table gives to the checkpoint."""
+    from odg.eval.provenance import differences
+
+    if not any(r.get("provenance") for side in loaded for r in side):
+        return ("\nNeither run recorded its provenance (commit, libraries, CPU: records made before "
+                "odg/eval/provenance.py): a difference may also come from those.\n")
+    diff = differences(*loaded)
+    if not diff:
+        return "\nBoth runs: one commit, the same libraries and CPU (records' `provenance`).\n"
+    lines = ["\nBesides the policy the two runs differ in (records' `provenance`; None: not recorded):\n"]
+    for k, (b, c) in diff.items():
+        lines.append(f"- `{k}`: {labels[0]} {', '.join(b)}; {labels[1]} {', '.join(c)}\n")
+    return "".join(lines)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("before", type=Path)
@@ -29,13 +46,14 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=None, help="also write the table here (Markdown)")
     a = ap.parse_args(argv)
     with user_errors():
-        from odg.analysis.policy_compare import compare_policies, deltas_markdown
+        from odg.analysis.policy_compare import agreement_markdown, compare_policies, deltas_markdown, replay_agreement
         from odg.analysis.results import _without, load_sweep_records, records_to_frame
         from odg.errors import OdgError
 
-        frames = []
+        frames, loaded = [], []
         for p in (a.before, a.after):  # the policy is what differs: out of the condition hash, the rest stays in
             records = [dict(r, config=_without(r.get("config") or {}, ["policy"])) for r in load_sweep_records(p)]
+            loaded.append(records)
             df = records_to_frame(records, with_env_seed=True)
             df = df[df["env"].str.startswith(a.env_prefix)]
             if df.empty:
@@ -48,6 +66,8 @@ def main(argv=None) -> int:
         if cond_diff:
             md += (f"\n{cond_diff} matched pairs differ in a config key besides the method's and the policy "
                    "(their condition hash), e.g. a key added between the two runs; they are paired all the same.\n")
+        md += agreement_markdown(replay_agreement(*loaded), tuple(a.labels))
+        md += provenance_note(tuple(loaded), tuple(a.labels))
         print(md, end="")
         if a.out:
             a.out.parent.mkdir(parents=True, exist_ok=True)

@@ -50,6 +50,11 @@ def test_same_seed_same_record_and_resume_skips(tiny_conf_dir, tiny_checkpoint, 
     a = run_module.run(cfg, tmp_path / "a")
     b = run_module.run(cfg, tmp_path / "b")
     assert a["trajectory"] == b["trajectory"] and a["config_hash"] == b["config_hash"]
+    assert a["provenance"] == b["provenance"]  # what made the record: same process, same block
+    import torch
+
+    assert a["provenance"]["packages"]["torch"] == torch.__version__
+    assert a["provenance"]["torch_threads"] == torch.get_num_threads() >= 1
     mtime = (tmp_path / "a" / "episode.json").stat().st_mtime_ns
     again = run_module.run(cfg, tmp_path / "a")  # resume: complete record with the same hash
     assert (tmp_path / "a" / "episode.json").stat().st_mtime_ns == mtime

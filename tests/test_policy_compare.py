@@ -70,3 +70,32 @@ def test_runner_on_the_archived_paper_protocol(tmp_path):
     r = run_cli(["runners/compare_policies.py", str(ROOT / "docs/results/records.jsonl.gz"),
                  str(ROOT / "docs/results/v10/paper/records.jsonl.gz"), "--env-prefix", "corridor"])
     assert r.returncode != 0 and r.stderr.strip().count("\n") == 0 and "no episode" in r.stderr
+
+
+def _rec(method, seed, traj, success=True, collided=False, env="noobs"):
+    return {"method": method, "env": env, "path": 1, "seed": seed, "trajectory": traj, "success": success,
+            "collided": collided, "config": {"env": {"name": env}}}
+
+
+def test_replay_agreement_counts_same_runs_and_flips():
+    from odg.analysis.policy_compare import agreement_markdown, replay_agreement
+
+    t = [[0.0, 0.0, 0.0], [0.1, 0.0, 0.01]]
+    before = [_rec("nomad", 0, t), _rec("nomad", 1, t), _rec("nomad", 2, t), _rec("odg_full", 0, t)]
+    after = [_rec("nomad", 0, [[0.0, 0.0, 0.0], [0.1005, 0.0, 0.01]]),  # archive rounding: same run
+             _rec("nomad", 1, [[0.0, 0.0, 0.0], [0.103, 0.0, 0.01]], success=False),  # 3 mm off, and failed
+             _rec("nomad", 2, t + [[0.2, 0.0, 0.0]], collided=True),  # one step longer
+             _rec("odg_full", 0, t), _rec("odg_full", 9, t)]  # seed 9 has no pair
+    rows = {r.method: r for r in replay_agreement(before, after)}
+    assert (rows["nomad"].n, rows["nomad"].identical, rows["nomad"].sr_flips, rows["nomad"].cr_flips) == (3, 1, 1, 1)
+    assert (rows["odg_full"].n, rows["odg_full"].identical) == (1, 1)
+    assert "NoMaD (exploration) 1/3 (SR changed in 1, CR in 1)" in agreement_markdown(list(rows.values()))
+
+
+def test_an_archive_replays_itself():
+    from odg.analysis.archive import load_archive
+    from odg.analysis.policy_compare import replay_agreement
+
+    recs = load_archive(ROOT / "docs/results/records.jsonl.gz")
+    rows = replay_agreement(recs, recs)
+    assert sum(r.n for r in rows) == 72 and all(r.identical == r.n and r.sr_flips == r.cr_flips == 0 for r in rows)

@@ -93,3 +93,52 @@ def deltas_markdown(deltas: list[PolicyDelta], labels: tuple[str, str] = ("befor
     tests = sorted({d.test.split(" (")[0] for d in deltas if d.test})
     return "\n".join(lines) + "\n\nΔ = " + a + " − " + b + " over the same episodes; tests: " + "; ".join(tests) + \
         f"; Holm over the {len(deltas)} tests of this table.\n"
+
+
+@dataclasses.dataclass(frozen=True)
+class ReplayAgreement:
+    """How many paired episodes ran the same: ``identical`` of ``n`` have equal trajectories to
+    :data:`REPLAY_TOL_M` at every step (same length); ``sr_flips`` / ``cr_flips`` changed success
+    / collided. Two runs of one config, commit and machine give ``identical == n``; fewer means a
+    numerics difference (library, CPU) or a code change that the closed loop amplified."""
+
+    method: str
+    n: int
+    identical: int
+    sr_flips: int
+    cr_flips: int
+
+
+#: 1 mm and 0.001 rad with a rounding margin: archives round poses to 3 decimals
+REPLAY_TOL_M = 0.0011
+
+
+def replay_agreement(before: list[dict], after: list[dict]) -> list[ReplayAgreement]:
+    """Per method, the episodes of two record lists paired on (env, layout seed, path, seed)."""
+    import numpy as np
+
+    from odg.analysis.results import env_seed_of, ordered_methods
+
+    def key(r):
+        return r["method"], r["env"], env_seed_of(r), r["path"], r["seed"]
+
+    a = {key(r): r for r in before}
+    out = []
+    for m in ordered_methods(sorted({k[0] for k in a} & {r["method"] for r in after})):
+        pairs = [(a[key(r)], r) for r in after if r["method"] == m and key(r) in a]
+        same = 0
+        for x, y in pairs:
+            tx, ty = np.asarray(x["trajectory"], float), np.asarray(y["trajectory"], float)
+            same += bool(tx.shape == ty.shape and np.abs(tx - ty).max(initial=0.0) <= REPLAY_TOL_M)
+        out.append(ReplayAgreement(m, len(pairs), same, sum(x["success"] != y["success"] for x, y in pairs),
+                                   sum(x["collided"] != y["collided"] for x, y in pairs)))
+    return out
+
+
+def agreement_markdown(rows: list[ReplayAgreement], labels: tuple[str, str] = ("before", "after")) -> str:
+    from odg.analysis.results import METHOD_TEXT
+
+    lines = [f"\nSame trajectory ({labels[0]} vs {labels[1]}, every step within 1 mm), per method: "
+             + "; ".join(f"{METHOD_TEXT.get(r.method, r.method)} {r.identical}/{r.n} "
+                         f"(SR changed in {r.sr_flips}, CR in {r.cr_flips})" for r in rows) + ".\n"]
+    return "".join(lines)

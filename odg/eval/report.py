@@ -10,6 +10,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from odg.eval.contacts import CONTACT_RULES, KINDS, MOVING_KIND, summarise
 from odg.eval.episode import EpisodeResult, Scene
+from odg.eval.provenance import provenance
 
 SCALARS = ("success", "closeness_m", "collided", "collisions", "spl", "path_length_m", "shortest_path_m",
            "spl_collision_free")
@@ -85,6 +86,7 @@ def build_record(cfg: DictConfig, config_hash: str, scene: Scene, result: Episod
         "log": result.log,
         "config": OmegaConf.to_container(cfg, resolve=True),
         "config_hash": config_hash,
+        "provenance": provenance(),  # commit, libraries, CPU: what a bit-exact replay needs besides the config
         "complete": True,
     }
 
