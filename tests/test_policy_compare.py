@@ -67,6 +67,11 @@ def test_runner_on_the_archived_paper_protocol(tmp_path):
     row = next(line for line in out.read_text().splitlines() if line.startswith("| NaviDiffusor"))
     assert "| 18 |" in row and "0.934 → 0.675" in row
     assert "differ in a config key" not in out.read_text()  # only the policy differs between the two runs
+    assert "Neither run recorded its provenance" in out.read_text()  # both archives predate the block
+    r = run_cli(["runners/compare_policies.py", str(ROOT / "docs/results/records.jsonl.gz"),
+                 str(ROOT / "docs/results/v10/paper/records.jsonl.gz"), "--env-prefix", "noobs"])
+    # the identical-trajectory counts are over the env prefix too: 3 paths x 3 seeds per method
+    assert "NoMaD (exploration) 0/9 (SR changed in 4, CR in 5)" in r.stdout, r.stdout
     r = run_cli(["runners/compare_policies.py", str(ROOT / "docs/results/records.jsonl.gz"),
                  str(ROOT / "docs/results/v10/paper/records.jsonl.gz"), "--env-prefix", "corridor"])
     assert r.returncode != 0 and r.stderr.strip().count("\n") == 0 and "no episode" in r.stderr
