@@ -25,13 +25,12 @@ import json
 import math
 import os
 import platform
-import subprocess
 import sys
 import tempfile
-from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+from odg.eval.provenance import cpu_model, git, package_version
 from odg.eval.records import write_json_atomic
 
 BENCH_DIR = Path(__file__).resolve().parent
@@ -67,31 +66,7 @@ def check_writable(path: str | Path) -> None:
 
 def git_commit() -> str | None:
     """``git rev-parse --short HEAD`` of the repository, or None (no git, not a checkout)."""
-    try:
-        proc = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
-                              text=True, timeout=10)
-    except (OSError, subprocess.SubprocessError):
-        return None
-    if proc.returncode != 0:
-        return None
-    return proc.stdout.strip() or None
-
-
-def _cpu_model() -> str | None:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.lower().startswith("model name"):
-                return line.split(":", 1)[1].strip() or None
-    except OSError:
-        pass
-    return None
-
-
-def _version(dist: str) -> str | None:
-    try:
-        return metadata.version(dist)
-    except metadata.PackageNotFoundError:
-        return None
+    return git("rev-parse", "--short", "HEAD") or None
 
 
 def machine() -> dict[str, Any]:
@@ -102,14 +77,14 @@ def machine() -> dict[str, Any]:
         usable = None
     return {
         "processor": platform.processor() or None,
-        "cpu_model": _cpu_model(),
+        "cpu_model": cpu_model(),
         "cpu_count": os.cpu_count(),
         "cpus_usable": usable,
         "machine": platform.machine() or None,
         "platform": platform.platform(),
         "python": platform.python_version(),
-        "torch": _version("torch"),
-        "numpy": _version("numpy"),
+        "torch": package_version("torch"),
+        "numpy": package_version("numpy"),
     }
 
 

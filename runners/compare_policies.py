@@ -52,13 +52,12 @@ def main(argv=None) -> int:
 
         frames, loaded = [], []
         for p in (a.before, a.after):  # the policy is what differs: out of the condition hash, the rest stays in
-            records = [dict(r, config=_without(r.get("config") or {}, ["policy"])) for r in load_sweep_records(p)]
-            loaded.append([r for r in records if str(r["env"]).startswith(a.env_prefix)])
-            df = records_to_frame(records, with_env_seed=True)
-            df = df[df["env"].str.startswith(a.env_prefix)]
-            if df.empty:
+            records = [dict(r, config=_without(r.get("config") or {}, ["policy"])) for r in load_sweep_records(p)
+                       if str(r["env"]).startswith(a.env_prefix)]
+            if not records:
                 raise OdgError(f"{p}: no episode with an env starting {a.env_prefix!r}")
-            frames.append(df)
+            loaded.append(records)
+            frames.append(records_to_frame(records, with_env_seed=True))
         deltas, cond_diff = compare_policies(*frames)
         if not deltas:
             raise OdgError(f"{a.before} and {a.after} share no method")

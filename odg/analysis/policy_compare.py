@@ -138,7 +138,6 @@ def replay_agreement(before: list[dict], after: list[dict]) -> list[ReplayAgreem
 def agreement_markdown(rows: list[ReplayAgreement], labels: tuple[str, str] = ("before", "after")) -> str:
     from odg.analysis.results import METHOD_TEXT
 
-    lines = [f"\nSame trajectory ({labels[0]} vs {labels[1]}, every step within 1 mm), per method: "
-             + "; ".join(f"{METHOD_TEXT.get(r.method, r.method)} {r.identical}/{r.n} "
-                         f"(SR changed in {r.sr_flips}, CR in {r.cr_flips})" for r in rows) + ".\n"]
-    return "".join(lines)
+    return (f"\nSame trajectory ({labels[0]} vs {labels[1]}, every step within 1 mm), per method: "
+            + "; ".join(f"{METHOD_TEXT.get(r.method, r.method)} {r.identical}/{r.n} "
+                        f"(SR changed in {r.sr_flips}, CR in {r.cr_flips})" for r in rows) + ".\n")

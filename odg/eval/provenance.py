@@ -1,8 +1,8 @@
 """Where an episode record was made: code commit, library versions, CPU and torch threads.
 
 A rerun of the same config on the same commit, libraries and CPU gives the same trajectory; a
-change in any of them can change the float rounding of the policy's convolutions, and the
-closed loop amplifies a last-bit difference into a different run within a few steps. Records
+change in any of them can change the float rounding somewhere in the loop (likeliest in the
+policy's kernels, whose code path depends on the CPU's instruction set), and the closed loop amplifies a last-bit difference into a different run within a few steps. Records
 carry this block (not in the config hash, so resuming is unaffected) so that a replay that does
 not match its archive can be attributed to what differs, and :func:`differences` lists it.
 """
@@ -21,7 +21,11 @@ PACKAGES = ("torch", "numpy", "pybullet", "diffusers", "efficientnet_pytorch", "
 _ROOT = Path(__file__).resolve().parents[2]
 
 
-def _git(*args: str) -> str | None:
+def git(*args: str) -> str | None:
+    """``git <args>`` in this checkout, its stripped stdout; None without git or a checkout (an
+    installed copy inside some other repository does not report that repository's commit)."""
+    if not (_ROOT / ".git").exists():
+        return None
     try:
         out = subprocess.run(["git", "-C", str(_ROOT), *args], capture_output=True, text=True, timeout=10)
     except (OSError, subprocess.SubprocessError):
@@ -29,35 +33,33 @@ def _git(*args: str) -> str | None:
     return out.stdout.strip() if out.returncode == 0 else None
 
 
-def _cpu_model() -> str:
+def cpu_model() -> str | None:
+    """The CPU's ``model name`` from /proc/cpuinfo; None where there is none (not Linux)."""
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
+            if line.lower().startswith("model name"):
+                return line.split(":", 1)[1].strip() or None
     except OSError:
         pass
-    return platform.processor() or platform.machine()
+    return None
 
 
-def _versions() -> dict[str, str]:
-    out = {}
-    for name in PACKAGES:
-        try:
-            out[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            continue
-    return out
+def package_version(dist: str) -> str | None:
+    try:
+        return metadata.version(dist)
+    except metadata.PackageNotFoundError:
+        return None
 
 
 @functools.lru_cache(maxsize=1)
 def _static() -> dict:
-    commit = _git("rev-parse", "HEAD")
-    status = _git("status", "--porcelain", "--untracked-files=no", "--", "odg", "conf", "run.py")
-    return {"commit": commit,
+    status = git("status", "--porcelain", "--untracked-files=no", "--", "odg", "conf", "run.py")
+    versions = {name: package_version(name) for name in PACKAGES}
+    return {"commit": git("rev-parse", "HEAD"),
             "dirty": None if status is None else bool(status),  # tracked code or config edited since commit
             "python": platform.python_version(),
-            "packages": _versions(),
-            "cpu": _cpu_model()}
+            "packages": {k: v for k, v in versions.items() if v is not None},
+            "cpu": cpu_model() or platform.processor() or platform.machine()}
 
 
 def provenance() -> dict:
@@ -83,10 +85,7 @@ def differences(before: list[dict], after: list[dict]) -> dict[str, tuple[list, 
     """Provenance keys whose values differ between two sets of records: key -> (values before,
     values after), each sorted and distinct; a record without the block counts as ``None``
     for every key ("not recorded"). Also listed: a key with more than one value on one side."""
-    sides = []
-    for records in (before, after):
-        flat = [_flat(r.get("provenance") or {}) for r in records]
-        sides.append(flat)
+    sides = [[_flat(r.get("provenance") or {}) for r in records] for records in (before, after)]
     keys = sorted({k for side in sides for f in side for k in f})
     out = {}
     for k in keys:
