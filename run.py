@@ -37,17 +37,17 @@ def _line(rec: dict) -> str:
 
 
 def run(cfg: DictConfig, out_dir: Path) -> dict:
-    from odg.config import config_hash
+    from odg.config import result_hashes
     from odg.factory import build_parts, load_policy
     from odg.eval.episode import prepare_scene, run_episode
     from odg.eval.records import check_record, load_complete_record, remove_stale_temps, write_json_atomic
     from odg.eval.report import build_record, save_outputs
     from odg.eval.media import MediaRequest
 
-    h = config_hash(cfg)
+    h, legacy = result_hashes(cfg)  # a record made before checkpoints were hashed by digest still counts
     media = MediaRequest.of(cfg)  # video=true, logger=rerun: drawn after the episode
     if cfg.get("resume", True):
-        done = load_complete_record(out_dir, h)
+        done = load_complete_record(out_dir, (h, legacy))
         drawn = None if done is None else media.complete_from_disk(out_dir, done)  # None: no saved streams
         if drawn is not None:
             for line in drawn:

@@ -1,7 +1,8 @@
 """Benchmark figures as JSON, so the README's numbers are copied from (and checked against) a file.
 
-Every script in ``benchmarks/`` takes ``--json PATH`` (default ``benchmarks/results/<script>.json``,
-see :func:`add_json_argument`) and, at the end of a run, calls :func:`write_results`, which writes
+Every script in ``benchmarks/`` takes ``--json PATH`` (default ``benchmarks/out/<script>.json``, an
+untracked folder; ``--update-tracked`` writes the tracked ``benchmarks/results/<script>.json`` that
+the docs quote instead; see :func:`add_json_argument`) and, at the end of a run, calls :func:`write_results`, which writes
 
     {"script": "bench_step.py", "date_utc": "2026-12-13T10:00:00+00:00", "git_commit": "27b7918",
      "machine": {"processor": .., "cpu_model": .., "cpu_count": .., "cpus_usable": .., ...},
@@ -35,20 +36,29 @@ from odg.eval.records import write_json_atomic
 
 BENCH_DIR = Path(__file__).resolve().parent
 ROOT = BENCH_DIR.parent
-RESULTS_DIR = BENCH_DIR / "results"
+RESULTS_DIR = BENCH_DIR / "results"  # tracked: the figures the docs quote
+OUT_DIR = BENCH_DIR / "out"  # untracked (.gitignore): where a run writes unless asked otherwise
 
 
 def default_path(script: str | Path) -> Path:
-    """``benchmarks/results/<script name without .py>.json``."""
+    """``benchmarks/out/<script name without .py>.json``."""
+    return OUT_DIR / f"{Path(script).stem}.json"
+
+
+def tracked_path(script: str | Path) -> Path:
+    """``benchmarks/results/<script name without .py>.json``: the figures the docs quote."""
     return RESULTS_DIR / f"{Path(script).stem}.json"
 
 
 def add_json_argument(ap: argparse.ArgumentParser, script: str | Path) -> None:
-    """The ``--json PATH`` option shared by all benchmark scripts."""
-    default = default_path(script)
+    """The ``--json PATH`` and ``--update-tracked`` options shared by all benchmark scripts: a run
+    writes to the untracked ``benchmarks/out/`` unless asked to replace the tracked figures."""
+    default, tracked = default_path(script), tracked_path(script)
     shown = default.relative_to(ROOT) if default.is_relative_to(ROOT) else default
     ap.add_argument("--json", type=Path, default=default, metavar="PATH",
                     help=f"write the figures printed by this run to PATH as JSON (default: {shown})")
+    ap.add_argument("--update-tracked", dest="json", action="store_const", const=tracked,
+                    help=f"write them to the tracked {tracked.relative_to(ROOT)} that the docs quote")
 
 
 def check_writable(path: str | Path) -> None:

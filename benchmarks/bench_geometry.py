@@ -1,6 +1,6 @@
 """Latency of the geometric stages (median over repeats, ms) on synthetic analytic depth frames.
 
-    python benchmarks/bench_geometry.py [--repeats 100] [--json benchmarks/results/bench_geometry.json]
+    python benchmarks/bench_geometry.py [--repeats 100] [--json PATH | --update-tracked]
 
 Stages and targets: overhead mapping of a 640x480 frame (<= 10 ms), global planning on the
 9.2 x 5.2 m room grid at 0.05 m (<= 10 ms), RDP segmentation of the planned path (<= 1 ms),

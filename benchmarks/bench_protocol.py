@@ -2,7 +2,7 @@
 
     python benchmarks/bench_protocol.py [--workers 1,2] [--no-scaling] [--out benchmarks/out/protocol]
                                         [--reference docs/results/results.csv]
-                                        [--json benchmarks/results/bench_protocol.json] [-- extra run.py overrides]
+                                        [--json PATH | --update-tracked] [-- extra run.py overrides]
 
 Each worker count runs ``python run.py -m +sweep=paper hydra/launcher=joblib
 hydra.launcher.n_jobs=N`` into a fresh sweep dir (exactly what a user runs, trajectory plots

@@ -1,7 +1,7 @@
 """Control-cycle latency against a faithful replica of NoMaD's official exploration step.
 
     python benchmarks/bench_step.py [--repeats 30] [--threads 1] [--checkpoint PATH] [--profile]
-                                    [--json benchmarks/results/bench_step.json]
+                                    [--json PATH | --update-tracked]
 
 The replica follows visualnav-transformer ``deployment/src/explore.py``: every cycle it
 re-encodes all 4 context frames and a (random) goal image through ``vision_encoder`` with the goal

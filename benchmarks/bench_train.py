@@ -5,7 +5,7 @@
 Both recipes build the same model (the shipped size, width/depth 0.35) from the same seed and
 train on the same batches (from ``--dataset`` when it exists, else random frames and poses):
 ``eager`` is plain eager PyTorch in NCHW with efficientnet_pytorch's memory-efficient swish (as
-``nomad_sim_v1`` was trained); ``fast`` is :func:`odg.policy.train_common.prepare_model`. A step is
+``nomad_sim_v1`` was trained); ``fast`` is :func:`odg.training.train_common.prepare_model`. A step is
 batch building + forward + backward + AdamW. First the losses of both on one batch with equal
 weights are compared (the recipe must not change the loss), then steps alternate between the
 two and the medians after ``--warmup`` steps are compared. The last line reads
@@ -30,10 +30,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _results import add_json_argument, check_writable, write_results  # noqa: E402
 from diffusers import DDPMScheduler  # noqa: E402
 
-from odg.policy.dataset import SampleSpec, TrajectoryDataset  # noqa: E402
+from odg.training.dataset import SampleSpec, TrajectoryDataset  # noqa: E402
 from odg.policy.nomad import build_nomad  # noqa: E402
-from odg.policy.train import TrainConfig, _losses  # noqa: E402
-from odg.policy.train_common import prepare_model  # noqa: E402
+from odg.training.train import TrainConfig, _losses  # noqa: E402
+from odg.training.train_common import prepare_model  # noqa: E402
 
 
 def _dataset(path: str | None) -> tuple[TrajectoryDataset, str]:

@@ -1,7 +1,7 @@
 """What ``video=true`` (and ``logger=rerun``) cost: one short episode with the capture off and on.
 
     python benchmarks/bench_video.py [--repeats 3] [--budget 8] [--method odg_full] [--env randobs]
-                                     [--json benchmarks/results/bench_video.json]
+                                     [--json PATH | --update-tracked]
 
 Same process, same policy and parts; each round runs the episode with the observer off and on
 (the order alternates between rounds, so drift in a shared machine's load hits both) on a freshly

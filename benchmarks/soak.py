@@ -2,7 +2,7 @@
 
     python benchmarks/soak.py [--episodes 200] [--every 20] [--env noobs] [--budget 1.0]
                               [--checkpoint PATH] [--out DIR] [--max-growth-mb MB]
-                              [--json benchmarks/results/soak.json]
+                              [--json PATH | --update-tracked]
 
 Each episode is ``run.run(cfg, out_dir)`` with ``cfg`` composed by Hydra's compose API (as the
 tests do), cycling methods, paths and seeds, each into its own run dir (records, map, PNG: the

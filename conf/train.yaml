@@ -14,24 +14,24 @@
 # as nomad_sim_v5 until it passes runners/eval_policy.py's gates. goal_alternatives 0.5, not 1: the
 # other half keep their own route's goal frames 0-40 steps ahead, the only samples that show the
 # approach to a goal close by. steps 6000: what one 85-min sitting holds at ~1.4 it/s. Other checkpoints:
-#   v11: dataset=data/sim_dataset_v10.npz init_from=odg/assets/nomad_sim_v8.pth freeze_goal_encoder=true goal_alternatives=0.5 steps=2500 threads=1 out_dir=checkpoints/train_v11 export=checkpoints/train_v11/nomad_sim_v11.pth
+#   v11: dataset=data/sim_dataset_v10.npz init_from=checkpoints/nomad_sim_v8.pth freeze_goal_encoder=true goal_alternatives=0.5 steps=2500 threads=1 out_dir=checkpoints/train_v11 export=checkpoints/train_v11/nomad_sim_v11.pth
 #       (v11's dataset, the v5 data with the alternatives' goals down to 0.18 m from obstacles: python runners/make_dataset.py --recipe expert --rooms 128 --alt-goals 5 --alt-fov 270 --alt-goal-frames --alt-goal-clearance 0.18 --out data/sim_dataset_v10.npz)
-#   v10: init_from=odg/assets/nomad_sim_v8.pth goal_alternatives=0.5 goal_pose_weight=0.5 goal_pose_max_dist=60 steps=2500 threads=1 out_dir=checkpoints/train_v10 export=checkpoints/train_v10/nomad_sim_v10.pth
+#   v10: init_from=checkpoints/nomad_sim_v8.pth goal_alternatives=0.5 goal_pose_weight=0.5 goal_pose_max_dist=60 steps=2500 threads=1 out_dir=checkpoints/train_v10 export=checkpoints/train_v10/nomad_sim_v10.pth
 #   v9: init_from=checkpoints/goal_pose_v8d60/nomad_goal_pose.pth freeze_goal_encoder=true goal_alternatives=0.5 steps=2500 threads=2 out_dir=checkpoints/train_v9 export=checkpoints/train_v9/nomad_sim_v9.pth
 #       (v9's init_from: python runners/pretrain_goal.py init_from=checkpoints/train_v8/nomad_sim_v8.pth max_dist=60 steps=3000 out_dir=checkpoints/goal_pose_v8d60 export=checkpoints/goal_pose_v8d60/nomad_goal_pose.pth)
 #   v8: init_from=checkpoints/train_v7/nomad_sim_v7.pth freeze_goal_encoder=true goal_alternatives=0.5 steps=2500 threads=2 out_dir=checkpoints/train_v8 export=checkpoints/train_v8/nomad_sim_v8.pth
 #   v7: init_from=checkpoints/goal_pose_v5/nomad_goal_pose.pth freeze_goal_encoder=true goal_alternatives=0.5 steps=2500 threads=2 out_dir=checkpoints/train_v7 export=checkpoints/train_v7/nomad_sim_v7.pth
 #       (v7's init_from: python runners/pretrain_goal.py steps=3000 out_dir=checkpoints/goal_pose_v5 export=checkpoints/goal_pose_v5/nomad_goal_pose.pth)
-#   v6: init_from=odg/assets/nomad_sim_v5.pth goal_alternatives=0.7 steps=4000 out_dir=checkpoints/train_v6 export=odg/assets/nomad_sim_v6.pth
-#   v4: dataset=data/sim_dataset_v4.npz goal_alternatives=0 init_from=odg/assets/nomad_sim_v2.pth steps=8000 out_dir=checkpoints/train_v4 export=odg/assets/nomad_sim_v4.pth
-#   v3: dataset=data/sim_dataset_v2.npz explore_alternatives=false goal_alternatives=0 max_dist=20 init_from=checkpoints/train_v2/train_state.pt steps=5000 out_dir=checkpoints/train_v3 export=odg/assets/nomad_sim_v3.pth
-#   v2: pad_start=false init_from='' steps=3500 out_dir=checkpoints/train_v2 export=odg/assets/nomad_sim_v2.pth (+ v3's dataset/explore/goal_alternatives/max_dist)
-#   v1: dataset=data/sim_dataset.npz recipe=eager pad_start=false init_from='' steps=4000 export=odg/assets/nomad_sim.pth (+ explore_alternatives=false goal_alternatives=0 max_dist=20)
+#   v6: init_from=checkpoints/nomad_sim_v5.pth goal_alternatives=0.7 steps=4000 out_dir=checkpoints/train_v6 export=checkpoints/nomad_sim_v6.pth
+#   v4: dataset=data/sim_dataset_v4.npz goal_alternatives=0 init_from=checkpoints/nomad_sim_v2.pth steps=8000 out_dir=checkpoints/train_v4 export=checkpoints/nomad_sim_v4.pth
+#   v3: dataset=data/sim_dataset_v2.npz explore_alternatives=false goal_alternatives=0 max_dist=20 init_from=checkpoints/train_v2/train_state.pt steps=5000 out_dir=checkpoints/train_v3 export=checkpoints/nomad_sim_v3.pth
+#   v2: pad_start=false init_from='' steps=3500 out_dir=checkpoints/train_v2 export=checkpoints/nomad_sim_v2.pth (+ v3's dataset/explore/goal_alternatives/max_dist)
+#   v1: dataset=data/sim_dataset.npz recipe=eager pad_start=false init_from='' steps=4000 export=checkpoints/nomad_sim_v1.pth (+ explore_alternatives=false goal_alternatives=0 max_dist=20)
 dataset: data/sim_dataset_v5.npz
 out_dir: checkpoints/train_v5
-export: odg/assets/nomad_sim_v5.pth
+export: checkpoints/train_v5/nomad_sim_v5.pth   # outside the package: make train never rewrites a shipped file
 pad_start: true
-init_from: odg/assets/nomad_sim_v4.pth
+init_from: checkpoints/nomad_sim_v4.pth   # not shipped: python runners/fetch_checkpoint.py nomad_sim_v4
 explore_alternatives: true
 goal_alternatives: 0.5
 max_dist: 40

@@ -2,13 +2,37 @@
 
 from __future__ import annotations
 
+import pytest
 from conftest import ROOT, run_cli
 
 from odg.config import policy_checkpoint
 from odg.policy.checkpoint import load_nomad, load_state_dict_file, read_sidecar
 
 CKPT = ROOT / "odg" / "assets" / "nomad_sim_v10.pth"  # the default policy=nomad_sim since the v10 swap
-V1 = ROOT / "odg" / "assets" / "nomad_sim.pth"  # the default before it, pinned as policy=nomad_sim_v1
+V1 = ROOT / "odg" / "assets" / "nomad_sim_v1.pth"  # the default before it, pinned as policy=nomad_sim_v1
+
+
+@pytest.fixture(scope="module")
+def candidates(tmp_path_factory):
+    """The training history's candidates (not shipped), restored by runners/fetch_checkpoint.py
+    from git history into a fresh $ODG_CHECKPOINTS (digests checked by the runner)."""
+    import os
+    import subprocess
+
+    from conftest import load_runner
+
+    fc = load_runner("fetch_checkpoint")
+    if subprocess.run(["git", "-C", str(ROOT), "cat-file", "-e", f"{fc.COMMIT}^{{commit}}"]).returncode != 0:
+        pytest.skip(f"this clone lacks commit {fc.COMMIT} (shallow?): the candidates cannot be restored")
+    d = tmp_path_factory.mktemp("checkpoints")
+    assert fc.main(["--all", "--dir", str(d)]) == 0
+    old = os.environ.get("ODG_CHECKPOINTS")
+    os.environ["ODG_CHECKPOINTS"] = str(d)
+    yield d
+    if old is None:
+        os.environ.pop("ODG_CHECKPOINTS", None)
+    else:
+        os.environ["ODG_CHECKPOINTS"] = old
 
 
 def test_shipped_checkpoint_loads_strictly_and_is_small():
@@ -78,7 +102,7 @@ def _policy(name: str):
     return pol, read_sidecar(pol.checkpoint)
 
 
-def test_named_policies_point_at_their_checkpoints():
+def test_named_policies_point_at_their_checkpoints(candidates):
     """The default policy=nomad_sim is v10's file; policy=nomad_sim_v1 stays pinned to the v1
     weights (the default before the swap, 4,000 eager steps); the v2 candidate loads strictly and
     is the DART-data, fast-recipe run its sidecar says."""
@@ -89,17 +113,17 @@ def test_named_policies_point_at_their_checkpoints():
     assert policy_checkpoint() == CKPT and policy_checkpoint("nomad_sim_v1") == V1  # the runners' default
     assert v1_meta["trained_steps"] == 4000 and v1_meta["arch"] == read_sidecar(CKPT)["arch"]
     load_nomad(v1.checkpoint)  # strict
-    assert v2.checkpoint == str(ROOT / "odg" / "assets" / "nomad_sim_v2.pth")
+    assert v2.checkpoint == str(candidates / "nomad_sim_v2.pth")
     assert meta["trained_steps"] == 3500 and meta["train_config"]["recipe"] == "fast"
     assert meta["train_config"]["dataset"].endswith("sim_dataset_v2.npz")
     load_nomad(v2.checkpoint)  # strict
 
 
-def test_the_v4_candidate_is_the_alternative_label_run():
+def test_the_v4_candidate_is_the_alternative_label_run(candidates):
     """policy=nomad_sim_v4 loads strictly and is what its sidecar says: 8,000 steps on the v4
     labels (explore_alternatives, goal frames up to 40 steps), warm-started from v2's weights."""
     v4, meta = _policy("nomad_sim_v4")
-    assert v4.checkpoint == str(ROOT / "odg" / "assets" / "nomad_sim_v4.pth")
+    assert v4.checkpoint == str(candidates / "nomad_sim_v4.pth")
     tc = meta["train_config"]
     assert meta["trained_steps"] == 8000
     assert tc["explore_alternatives"] and tc["max_dist"] == 40 and tc["init_from"].endswith("nomad_sim_v2.pth")
@@ -107,46 +131,46 @@ def test_the_v4_candidate_is_the_alternative_label_run():
     load_nomad(v4.checkpoint)  # strict
 
 
-def test_the_v5_candidate_is_the_goal_view_run():
+def test_the_v5_candidate_is_the_goal_view_run(candidates):
     """policy=nomad_sim_v5 loads strictly and is what its sidecar says: 6,000 steps on the v5
     data (5 alternatives with goal views; half the goal-conditioned samples take one), from v4."""
     v5, meta = _policy("nomad_sim_v5")
-    assert v5.checkpoint == str(ROOT / "odg" / "assets" / "nomad_sim_v5.pth")
+    assert v5.checkpoint == str(candidates / "nomad_sim_v5.pth")
     tc = meta["train_config"]
     assert meta["trained_steps"] == 6000 and tc["goal_alternatives"] == 0.5 and tc["explore_alternatives"]
     assert tc["dataset"].endswith("sim_dataset_v5.npz") and tc["init_from"].endswith("nomad_sim_v4.pth")
     load_nomad(v5.checkpoint)  # strict
 
 
-def test_the_v6_candidate_is_the_larger_goal_share_run():
+def test_the_v6_candidate_is_the_larger_goal_share_run(candidates):
     """policy=nomad_sim_v6 loads strictly and is what its sidecar says: 4,000 steps from v5's
     weights with 0.7 of the goal-conditioned samples on an alternative's goal view."""
     v6, meta = _policy("nomad_sim_v6")
-    assert v6.checkpoint == str(ROOT / "odg" / "assets" / "nomad_sim_v6.pth")
+    assert v6.checkpoint == str(candidates / "nomad_sim_v6.pth")
     tc = meta["train_config"]
     assert meta["trained_steps"] == 4000 and tc["goal_alternatives"] == 0.7 and tc["goal_mask_prob"] == 0.5
     assert tc["dataset"].endswith("sim_dataset_v5.npz") and tc["init_from"].endswith("nomad_sim_v5.pth")
     load_nomad(v6.checkpoint)  # strict
 
 
-def test_the_v8_candidate_is_the_pose_pretrained_goal_encoder_run():
+def test_the_v8_candidate_is_the_pose_pretrained_goal_encoder_run(candidates):
     """policy=nomad_sim_v8 loads strictly and is what its sidecar says: 2,500 steps with the goal
     encoder frozen, from v7 (itself from v5 with a goal-pose-pretrained goal encoder); its goal
     encoder differs from v5's (the pretraining changed it), and so does the rest (fine-tuned)."""
     v8, meta = _policy("nomad_sim_v8")
-    assert v8.checkpoint == str(ROOT / "odg" / "assets" / "nomad_sim_v8.pth")
+    assert v8.checkpoint == str(candidates / "nomad_sim_v8.pth")
     tc = meta["train_config"]
     assert meta["trained_steps"] == 2500 and tc["freeze_goal_encoder"] and tc["goal_alternatives"] == 0.5
     assert tc["dataset"].endswith("sim_dataset_v5.npz") and tc["init_from"].endswith("nomad_sim_v7.pth")
     assert len(meta["lineage"]) == 4 and "pretrain_goal" in meta["lineage"][1]
     load_nomad(v8.checkpoint)  # strict
-    v8_sd, v5_sd = load_state_dict_file(v8.checkpoint), load_state_dict_file(ROOT / "odg/assets/nomad_sim_v5.pth")
+    v8_sd, v5_sd = load_state_dict_file(v8.checkpoint), load_state_dict_file(candidates / "nomad_sim_v5.pth")
     goal = [k for k in v8_sd if k.startswith("vision_encoder.goal_encoder.")]
     assert goal and any(not (v8_sd[k] == v5_sd[k]).all() for k in goal)
     assert (v8_sd["vision_encoder.obs_encoder._conv_stem.weight"] != v5_sd["vision_encoder.obs_encoder._conv_stem.weight"]).any()
 
 
-def test_the_v10_candidate_is_the_goal_pose_loss_run():
+def test_the_v10_candidate_is_the_goal_pose_loss_run(candidates):
     """policy=nomad_sim_v10 loads strictly and is what its sidecar says: 2,500 steps from v8's
     export with the goal encoder trained under the goal-pose loss (not frozen); its goal encoder
     differs from v8's, and the sidecar keeps the held-out per-distance pose report."""
@@ -158,6 +182,22 @@ def test_the_v10_candidate_is_the_goal_pose_loss_run():
     assert tc["dataset"].endswith("sim_dataset_v5.npz") and tc["init_from"].endswith("nomad_sim_v8.pth")
     assert [(r["steps_lo"], r["steps_hi"]) for r in meta["goal_pose_by_distance"]][:3] == [(0, 20), (20, 40), (40, 60)]
     load_nomad(v10.checkpoint)  # strict
-    v10_sd, v8_sd = load_state_dict_file(v10.checkpoint), load_state_dict_file(ROOT / "odg/assets/nomad_sim_v8.pth")
+    v10_sd, v8_sd = load_state_dict_file(v10.checkpoint), load_state_dict_file(candidates / "nomad_sim_v8.pth")
     goal = [k for k in v10_sd if k.startswith("vision_encoder.goal_encoder.")]
     assert goal and any(not (v10_sd[k] == v8_sd[k]).all() for k in goal)
+
+
+def test_a_candidate_that_is_not_restored_fails_in_one_line_naming_the_command(tmp_path, monkeypatch):
+    from odg.errors import CheckpointError
+
+    monkeypatch.setenv("ODG_CHECKPOINTS", str(tmp_path))
+    pol, meta = _policy("nomad_sim_v5")
+    assert pol.checkpoint == str(tmp_path / "nomad_sim_v5.pth") and meta is None
+    with pytest.raises(CheckpointError, match=r"fetch_checkpoint.py nomad_sim_v5\)$"):
+        load_nomad(pol.checkpoint)
+
+
+def test_only_the_tables_checkpoints_ship_in_the_package():
+    """v10 (policy=nomad_sim) and v1 (policy=nomad_sim_v1) are what the current tables use."""
+    shipped = sorted(p.name for p in (ROOT / "odg" / "assets").glob("*.pth"))
+    assert shipped == ["nomad_sim_v1.pth", "nomad_sim_v10.pth"]

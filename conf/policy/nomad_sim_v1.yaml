@@ -5,4 +5,4 @@ defaults:
   - nomad_sim
   - _self_
 name: nomad_sim_v1
-checkpoint: ${odg_asset:nomad_sim.pth}
+checkpoint: ${odg_asset:nomad_sim_v1.pth}

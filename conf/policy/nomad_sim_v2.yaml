@@ -5,4 +5,4 @@ defaults:
   - nomad_sim
   - _self_
 name: nomad_sim_v2
-checkpoint: ${odg_asset:nomad_sim_v2.pth}
+checkpoint: ${odg_checkpoint:nomad_sim_v2.pth}  # not shipped: python runners/fetch_checkpoint.py nomad_sim_v2

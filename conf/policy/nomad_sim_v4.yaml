@@ -6,4 +6,4 @@ defaults:
   - nomad_sim
   - _self_
 name: nomad_sim_v4
-checkpoint: ${odg_asset:nomad_sim_v4.pth}
+checkpoint: ${odg_checkpoint:nomad_sim_v4.pth}  # not shipped: python runners/fetch_checkpoint.py nomad_sim_v4

@@ -108,9 +108,9 @@ def _has_own_record(out: Path, cfg) -> bool:
 
     if cfg is not None:
         try:
-            from odg.config import config_hash
+            from odg.config import result_hashes
 
-            return load_complete_record(out, config_hash(cfg)) is not None
+            return load_complete_record(out, result_hashes(cfg)) is not None
         except Exception:  # noqa: BLE001 - a config that does not resolve here: fall back to the flag
             pass
     import json

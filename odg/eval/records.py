@@ -106,16 +106,18 @@ def _fsync_dir(folder: Path) -> None:
         os.close(fd)
 
 
-def load_complete_record(run_dir: str | Path, config_hash: str) -> dict | None:
-    """The record in ``run_dir`` if it is complete and made from the same config, else None
-    (a missing, half-written, corrupt or stale record, or one with a NaN or inf metric, means: run
-    the episode)."""
+def load_complete_record(run_dir: str | Path, config_hash: str | tuple[str, ...]) -> dict | None:
+    """The record in ``run_dir`` if it is complete and made from the same config (its hash, or
+    any of a tuple of hashes: :func:`odg.config.result_hashes`), else None (a missing,
+    half-written, corrupt or stale record, or one with a NaN or inf metric, means: run the
+    episode)."""
+    accepted = (config_hash,) if isinstance(config_hash, str) else tuple(config_hash)
     p = Path(run_dir) / RECORD_NAME
     try:
         rec = json.loads(p.read_text())
     except (OSError, ValueError):
         return None
-    if not isinstance(rec, dict) or rec.get("complete") is not True or rec.get("config_hash") != config_hash:
+    if not isinstance(rec, dict) or rec.get("complete") is not True or rec.get("config_hash") not in accepted:
         return None
     if nonfinite_fields(rec):  # written before records were checked: not a result, run it again
         return None

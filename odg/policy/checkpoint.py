@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -91,7 +92,9 @@ def load_state_dict_file(path: str | os.PathLike) -> dict[str, torch.Tensor]:
     """Read a state dict: plain, or wrapped as {"model"|"state_dict": sd}; strips ``module.``."""
     path = Path(path)
     if not path.is_file():
-        raise CheckpointError(f"checkpoint not found: {path}")
+        hint = (f" (a candidate of the training history: python runners/fetch_checkpoint.py {path.stem})"
+                if re.fullmatch(r"nomad_sim_v\d+", path.stem) else "")
+        raise CheckpointError(f"checkpoint not found: {path}{hint}")
     try:
         obj = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as e:  # noqa: BLE001 - any unpickling/zip failure means a bad file
