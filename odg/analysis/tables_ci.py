@@ -222,9 +222,9 @@ def paired_latex(df: pd.DataFrame, reference: str = S.REFERENCE) -> str:
                 lines.append(r"\addlinespace")
             for j, lab in enumerate(LABELS):
                 c = by[lab]
-                name = METHOD_LATEX.get(other, latex_escape(other)) if j == 0 else ""
+                row = METHOD_LATEX.get(other, latex_escape(other)) if j == 0 else ""
                 lines.append(" & ".join([
-                    name, f"{lab} {_TEX_ARROWS[HIGHER_IS_BETTER[lab]]}", str(c.n), str(c.diff.clusters),
+                    row, f"{lab} {_TEX_ARROWS[HIGHER_IS_BETTER[lab]]}", str(c.n), str(c.diff.clusters),
                     fmt_estimate(c.diff, DECIMALS[lab], signed=True), _tex_p(fmt_p(c.p_value, c.note)),
                     _tex_p(fmt_p(c.p_holm)), tex(c.test)]) + r" \\")
         lines += [r"\bottomrule", r"\end{tabular}", r"\end{table*}", ""]
