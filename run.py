@@ -38,8 +38,8 @@ def _line(rec: dict) -> str:
 
 def run(cfg: DictConfig, out_dir: Path) -> dict:
     from odg.config import result_hashes
-    from odg.factory import build_parts, load_policy
-    from odg.eval.episode import prepare_scene, run_episode
+    from odg.factory import build_method, build_parts
+    from odg.eval.episode import run_episode
     from odg.eval.records import check_record, load_complete_record, remove_stale_temps, write_json_atomic
     from odg.eval.report import build_record, save_outputs
     from odg.eval.media import MediaRequest
@@ -58,18 +58,11 @@ def run(cfg: DictConfig, out_dir: Path) -> dict:
     remove_stale_temps(out_dir)  # .episode.json.*.tmp of a writer killed mid-write
     t0 = time.perf_counter()
     parts = build_parts(cfg)
-    # a classical local planner (method=mppi) drives without the policy: no checkpoint needed
-    policy = None if parts.local_planner is not None else load_policy(cfg, parts.robot, parts.settings.rate_hz)
-    scene = prepare_scene(parts.layout, int(cfg.path), planner=parts.planner, segmenter=parts.segmenter,
-                          mapper=parts.mapper, robot=parts.robot, camera=parts.camera,
-                          physics_hz=parts.settings.physics_hz, episode_seed=int(cfg.seed))
-    capture = media.capture(parts)  # None unless video/rerun: the loop is then unchanged
+    method = build_method(cfg, parts)  # the policy is loaded unless a local planner drives (method=mppi)
+    scene = parts.scene(int(cfg.path), episode_seed=int(cfg.seed))
+    observer = media.observer(parts)  # records video / Rerun streams only when asked
     try:
-        result = run_episode(scene, policy, parts.guidance, parts.selector, parts.settings, seed=int(cfg.seed),
-                             bev=parts.bev, replanner=parts.replanner, memory=parts.memory,
-                             local_planner=parts.local_planner,
-                             observer=capture,
-                             **({} if parts.execution is None else {"execution": parts.execution}))
+        result = run_episode(scene, method, parts.settings, seed=int(cfg.seed), observer=observer)
     finally:
         scene.world.close()
     rec = build_record(cfg, h, scene, result, wall_total_s=time.perf_counter() - t0)
@@ -80,8 +73,8 @@ def run(cfg: DictConfig, out_dir: Path) -> dict:
 
         log_episode(cfg, rec, out_dir)
     write_json_atomic(out_dir / "episode.json", rec)  # its presence marks the episode done
-    if capture is not None:  # after the record: if drawing fails, a rerun draws from the saved streams
-        for line in media.write(out_dir, rec, scene.grid, capture.streams()):
+    if media.wanted:  # after the record: if drawing fails, a rerun draws from the saved streams
+        for line in media.write(out_dir, rec, scene.grid, observer.streams()):
             print(line, flush=True)
     print(_line(rec), flush=True)
     return rec

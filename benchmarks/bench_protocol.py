@@ -98,8 +98,8 @@ def scaling() -> list[dict]:
     from hydra import compose, initialize_config_dir
 
     from odg.config import CONF_DIR
-    from odg.factory import build_parts, load_policy
-    from odg.eval.episode import prepare_scene, run_episode
+    from odg.factory import build_method, build_parts
+    from odg.eval.episode import run_episode
 
     base = ["method=odg_full", "env=randobs", "path=1", "episode.time_budget_s=15", "episode.stop_radius=0.0"]
     cases = [("num_samples", f"policy.num_samples={k}", k) for k in (1, 8, 32)]
@@ -112,12 +112,11 @@ def scaling() -> list[dict]:
         with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
             cfg = compose(config_name="config", overrides=base + override.split(","))
         parts = build_parts(cfg)
-        policy = load_policy(cfg, parts.robot, parts.settings.rate_hz)
-        scene = prepare_scene(parts.layout, 1, planner=parts.planner, segmenter=parts.segmenter, mapper=parts.mapper,
-                              robot=parts.robot, camera=parts.camera, physics_hz=parts.settings.physics_hz)
+        method = build_method(cfg, parts)
+        scene = parts.scene(1)
         try:
             t = time.perf_counter()
-            res = run_episode(scene, policy, parts.guidance, parts.selector, parts.settings, seed=0, bev=parts.bev)
+            res = run_episode(scene, method, parts.settings, seed=0)
             wall = time.perf_counter() - t
         finally:
             scene.world.close()

@@ -45,28 +45,24 @@ def main(argv=None) -> int:
 
     from hydra import compose, initialize_config_dir
 
-    from odg.analysis.episode_video import write_video
+    from odg.render.episode_video import write_video
     from odg.config import CONF_DIR
     from odg.eval.capture import StreamCapture
-    from odg.eval.episode import prepare_scene, run_episode
+    from odg.eval.episode import ignore_step, run_episode
     from odg.eval.report import build_record
-    from odg.eval.rerun_log import write_rrd
-    from odg.factory import build_parts, load_policy
+    from odg.render.rerun_log import write_rrd
+    from odg.factory import build_method, build_parts
 
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         cfg = compose(config_name="config", overrides=[f"method={args.method}", f"env={args.env}",
                                                        f"episode.time_budget_s={args.budget}",
                                                        "episode.stop_radius=0.0"])
     parts = build_parts(cfg)
-    policy = load_policy(cfg, parts.robot, parts.settings.rate_hz)
 
     def episode(capture):
-        scene = prepare_scene(parts.layout, 1, planner=parts.planner, segmenter=parts.segmenter, mapper=parts.mapper,
-                              robot=parts.robot, camera=parts.camera, physics_hz=parts.settings.physics_hz)
+        scene = parts.scene(1)
         try:
-            res = run_episode(scene, policy, parts.guidance, parts.selector, parts.settings, seed=0, bev=parts.bev,
-                              replanner=parts.replanner, memory=parts.memory, observer=capture,
-                              **({} if parts.execution is None else {"execution": parts.execution}))
+            res = run_episode(scene, build_method(cfg, parts), parts.settings, seed=0, observer=capture)
         finally:
             scene.world.close()
         return scene, res
@@ -81,7 +77,7 @@ def main(argv=None) -> int:
             super().__call__(ob)
             self.seconds += time.perf_counter() - t
 
-    episode(None)  # warm-up: engine tracing, first renders
+    episode(ignore_step)  # warm-up: engine tracing, first renders
     print(f"[video cost: {args.method} on {args.env}, {args.budget:g} s budget, {args.repeats} rounds]")
     print(f"  {'round':>5s} {'steps':>5s} {'loop_off_s':>10s} {'loop_on_s':>9s} {'ratio':>6s} {'capture_ms':>10s} "
           f"{'video_s':>7s} "
@@ -92,7 +88,7 @@ def main(argv=None) -> int:
             out = {}
             for mode in (("off", "on") if r % 2 == 0 else ("on", "off")):
                 cap = TimedCapture(bev=parts.bev, robot_radius=parts.robot.radius, rate_hz=parts.settings.rate_hz) \
-                    if mode == "on" else None
+                    if mode == "on" else ignore_step
                 out[mode] = (*episode(cap), cap)
             (_, off, _), (scene, on, cap) = out["off"], out["on"]
             if not np.array_equal(off.trajectory, on.trajectory):

@@ -10,29 +10,67 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 from omegaconf import DictConfig, OmegaConf
 
 from odg.errors import OdgError
 
+if TYPE_CHECKING:
+    from odg.control.execution import Execution
+    from odg.control.mppi import MPPIPlanner
+    from odg.eval.episode import EpisodeSettings, Scene
+    from odg.eval.method import Method
+    from odg.guidance.base import CostGuidance
+    from odg.mapping.obstacle_memory import ObstacleMemory
+    from odg.planning.replan import Replanner
+    from odg.selection.base import Selector
+    from odg.sim.layout import Layout
+    from odg.sim.world import OnboardCameraSpec, RobotSpec
+
 
 @dataclass
 class Parts:
-    layout: Any
-    guidance: Any
-    selector: Any
+    """Everything a config builds for an episode: the scene's parts (layout, mapper, planner,
+    segmenter, robot, camera), the episode rules, and the method's stages before they are
+    composed (:meth:`method`) with the policy, which only :func:`build_method` loads."""
+
+    layout: "Layout"
     planner: Callable
     segmenter: Callable
     mapper: Callable
+    robot: "RobotSpec"
+    camera: "OnboardCameraSpec"
+    settings: "EpisodeSettings"
+    guidance: "CostGuidance"
+    selector: "Selector"
+    execution: "Execution"
+    replanner: "Replanner"
     bev: Callable
-    robot: Any
-    camera: Any
-    settings: Any
-    replanner: Any = None  # None: plan once (the paper)
-    execution: Any = None  # None: NoMaD's sample 0
-    memory: Any = None  # None: per-frame BEV (the paper)
-    local_planner: Any = None  # None: the policy drives; else a classical planner (method=mppi)
+    memory: "ObstacleMemory | None" = None  # None: the per-frame BEV (the paper)
+    local_planner: "MPPIPlanner | None" = None  # None: the policy drives; else a classical planner
+
+    def scene(self, path_index: int, episode_seed: int = 0) -> "Scene":
+        """:func:`odg.eval.episode.prepare_scene` with these parts (the caller closes its world)."""
+        from odg.eval.episode import prepare_scene
+
+        return prepare_scene(self.layout, int(path_index), planner=self.planner, segmenter=self.segmenter,
+                             mapper=self.mapper, robot=self.robot, camera=self.camera,
+                             physics_hz=self.settings.physics_hz, episode_seed=int(episode_seed))
+
+    @property
+    def needs_policy(self) -> bool:
+        return self.local_planner is None
+
+    def method(self, policy=None) -> "Method":
+        """The composed method (:func:`odg.eval.method.compose_method`); ``policy`` is required
+        unless a local planner drives."""
+        from odg.eval.method import compose_method
+
+        return compose_method(self.selector, robot=self.robot, policy=policy, guidance=self.guidance,
+                              execution=self.execution, local_planner=self.local_planner,
+                              replanner=self.replanner, memory=self.memory, bev=self.bev,
+                              waypoint_index=self.settings.waypoint_index)
 
 
 def instantiate_part(node: DictConfig, group: str) -> Any:
@@ -49,7 +87,9 @@ def instantiate_part(node: DictConfig, group: str) -> Any:
 
 def build_parts(cfg: DictConfig) -> Parts:
     """Instantiate every part of an episode from a composed config."""
+    from odg.control.execution import Execution
     from odg.eval.episode import EpisodeSettings
+    from odg.planning.replan import NoReplanner
     from odg.sim.layout import layout_from_cfg
     from odg.sim.odometry import OdometryNoise
 
@@ -62,20 +102,27 @@ def build_parts(cfg: DictConfig) -> Parts:
         raise OdgError(f"episode: {e}") from None
     return Parts(
         layout=layout,
-        guidance=instantiate_part(cfg.guidance, "guidance"),
-        selector=instantiate_part(cfg.selector, "selector"),
         planner=instantiate_part(cfg.planner, "planner"),
         segmenter=instantiate_part(cfg.segmenter, "segmenter"),
         mapper=instantiate_part(cfg.mapper.overhead, "mapper.overhead"),
-        bev=instantiate_part(cfg.mapper.bev, "mapper.bev"),
         robot=instantiate_part(cfg.robot, "robot"),
         camera=instantiate_part(cfg.camera, "camera"),
         settings=settings,
-        replanner=None if cfg.get("replanner") is None else instantiate_part(cfg.replanner, "replanner"),
-        execution=None if cfg.get("execution") is None else instantiate_part(cfg.execution, "execution"),
+        guidance=instantiate_part(cfg.guidance, "guidance"),
+        selector=instantiate_part(cfg.selector, "selector"),
+        execution=instantiate_part(cfg.execution, "execution") if cfg.get("execution") else Execution(),
+        replanner=instantiate_part(cfg.replanner, "replanner") if cfg.get("replanner") else NoReplanner(),
+        bev=instantiate_part(cfg.mapper.bev, "mapper.bev"),
         memory=instantiate_part(cfg.memory, "memory") if cfg.get("memory") else None,
         local_planner=instantiate_part(cfg.local_planner, "local_planner") if cfg.get("local_planner") else None,
     )
+
+
+def build_method(cfg: DictConfig, parts: Parts) -> "Method":
+    """``parts``' method, with the policy loaded (and cached per process) unless a local planner
+    drives (``method=mppi`` needs no checkpoint)."""
+    policy = load_policy(cfg, parts.robot, parts.settings.rate_hz) if parts.needs_policy else None
+    return parts.method(policy)
 
 
 # One loaded model + inference engine per process, reused by every episode a launcher worker

@@ -11,7 +11,9 @@ import pytest
 
 from odg.eval.contacts import ContactLog, summarise
 from odg.eval.episode import EpisodeSettings, prepare_scene, run_episode
+from odg.eval.method import compose_method
 from odg.guidance.base import CostGuidance
+from odg.selection.passthrough import PassThroughSelector
 from odg.sim.layout import parse_layout
 from odg.sim.world import World
 
@@ -109,11 +111,16 @@ class NoGuidance(CostGuidance):
         raise AssertionError
 
 
+def scripted(policy, selector=None, **parts):
+    """A method driven by a scripted ``policy`` without guidance (a pass-through selector unless
+    one is given): the test double implements the controller's policy interface."""
+    return compose_method(selector or PassThroughSelector(), policy=policy, guidance=NoGuidance(), **parts)
+
+
 def _episode(post=()):
     scene = prepare_scene(_layout(post), 1)
     try:
-        return scene, run_episode(scene, StraightPolicy(), NoGuidance(), SimpleNamespace(needs_bev=False),
-                                  EpisodeSettings(), seed=0)
+        return scene, run_episode(scene, scripted(StraightPolicy()), EpisodeSettings(), seed=0)
     finally:
         scene.world.close()
 

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 from dataclasses import replace
 from pathlib import Path
-from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -16,7 +15,7 @@ from odg.errors import LayoutError
 from odg.eval.contacts import KINDS, ContactLog
 from odg.eval.episode import EpisodeSettings, prepare_scene, run_episode
 from odg.eval.report import contact_fields
-from tests.test_contacts import NoGuidance, StraightPolicy
+from tests.test_contacts import StraightPolicy, scripted
 from odg.sim import movers as M
 from odg.sim.layout import DynamicObstacles, layout_from_cfg, parse_layout
 from odg.sim.world import World
@@ -155,16 +154,14 @@ class _StopAt(StraightPolicy):
         return out
 
 
-_NoGuidance = NoGuidance
-
 
 def _stand_on_crossing(seed=0):
     layout = parse_layout(dict(HALL, dynamic_obstacles=PERSON), "test")
     scene = prepare_scene(layout, 1, episode_seed=seed)
     try:
         (mover, _), = scene.world.movers
-        res = run_episode(scene, _StopAt(scene.world, mover.crossing.crossing_xy[0]), _NoGuidance(),
-                          SimpleNamespace(needs_bev=False), EpisodeSettings(time_budget_s=16.0), seed=seed)
+        res = run_episode(scene, scripted(_StopAt(scene.world, mover.crossing.crossing_xy[0])),
+                          EpisodeSettings(time_budget_s=16.0), seed=seed)
     finally:
         scene.world.close()
     return res
@@ -198,8 +195,7 @@ def test_paper_envs_have_no_movers_no_extra_bodies_and_no_new_record_fields(monk
         w = scene.world
         assert w.movers == [] and w.bc.getNumBodies() == 1 + len(w.bodies)  # floor + walls, furniture, post-map
         assert {b.kind for b in w.bodies.values()} <= set(KINDS)
-        res = run_episode(scene, _StopAt(w, 99.0), _NoGuidance(), SimpleNamespace(needs_bev=False),
-                          EpisodeSettings(time_budget_s=6.0), seed=0)
+        res = run_episode(scene, scripted(_StopAt(w, 99.0)), EpisodeSettings(time_budget_s=6.0), seed=0)
     finally:
         scene.world.close()
     f = contact_fields(res)

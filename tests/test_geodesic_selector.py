@@ -104,13 +104,13 @@ def test_without_a_waypoint_it_is_eq7_on_the_wider_fan():
 
 
 def test_the_episode_loop_passes_the_active_waypoint_and_the_robot_goes_round_a_box():
-    """run_episode hands a selector with ``uses_waypoint`` the body-frame active waypoint (its
+    """run_episode hands the selector the body-frame active waypoint (its
     direction is d̂), and with odg_plus_geo's parts (memory, centred BEV window, d̂_trav to the
     controller, turning on the spot) a straight-driving scripted policy goes round a post-map box
     on its path instead of into it."""
     from functools import partial
 
-    from test_contacts import NoGuidance, StraightPolicy, _layout
+    from test_contacts import StraightPolicy, _layout, scripted
 
     from odg.mapping.bev import traversability_bev
     from odg.mapping.obstacle_memory import ObstacleMemory
@@ -128,9 +128,10 @@ def test_the_episode_loop_passes_the_active_waypoint_and_the_robot_goes_round_a_
     box = {"kind": "box", "center": [2.0, 1.0], "size": [0.3, 0.3], "height": 0.5}
     scene = prepare_scene(_layout([box]), 1)
     try:
-        res = run_episode(scene, StraightPolicy(), NoGuidance(), Spy(rail_offset=0.08), EpisodeSettings(), seed=0,
+        method = scripted(StraightPolicy(), Spy(rail_offset=0.08),
                           execution=Execution(sample="aligned", heading="selected", turn_in_place_deg=45.0),
                           bev=partial(traversability_bev, extent=(3.0, 3.0, 3.0)), memory=ObstacleMemory())
+        res = run_episode(scene, method, EpisodeSettings(), seed=0)
     finally:
         scene.world.close()
     assert len(calls) == res.steps and all(w is not None for _, w in calls)

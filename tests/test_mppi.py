@@ -144,16 +144,15 @@ def test_method_builds_the_planner_and_other_methods_keep_their_hash():
 
 
 def test_real_episode_on_noobs_makes_progress_without_the_policy():
-    from odg.eval.episode import prepare_scene, run_episode
-    from odg.factory import build_parts
+    from odg.eval.episode import run_episode
+    from odg.factory import build_method, build_parts
 
     cfg = _cfg("method=mppi", "env=noobs", "path=1", "episode.time_budget_s=4")
     parts = build_parts(cfg)
-    scene = prepare_scene(parts.layout, 1, planner=parts.planner, segmenter=parts.segmenter, mapper=parts.mapper,
-                          robot=parts.robot, camera=parts.camera, physics_hz=parts.settings.physics_hz)
+    assert not parts.needs_policy
+    scene = parts.scene(1)
     try:
-        res = run_episode(scene, None, parts.guidance, parts.selector, parts.settings, seed=0, bev=parts.bev,
-                          local_planner=parts.local_planner)
+        res = run_episode(scene, build_method(cfg, parts), parts.settings, seed=0)
     finally:
         scene.world.close()
     d0 = np.hypot(*(scene.start[:2] - scene.goal))

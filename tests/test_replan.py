@@ -23,6 +23,7 @@ from odg.planning.replan import NoReplanner, OnboardReplanner
 from odg.planning.segment import segment_path
 
 RES = 0.05
+R = 0.17  # the robot radius (conf/robot/turtlebot4.yaml)
 
 
 def free_room(w=4.0, h=2.4) -> OccupancyGrid:
@@ -48,7 +49,7 @@ def bev_with(cells_xy=(), inflate_m=0.0, extent=(3.0, 1.5, 0.5)) -> BEVGrid:
 
 
 def straight(grid, a=(0.5, 1.2), b=(3.5, 1.2)):
-    return segment_path(plan_path(grid, a, b).points)
+    return segment_path(plan_path(grid, a, b, robot_radius=R).points)
 
 
 # ------------------------------------------------------------------ BEV -> world cells
@@ -90,9 +91,9 @@ def test_rotated_bev_block_leaves_no_hole():
 def _replanner(grid, seg, calls, **kw) -> OnboardReplanner:
     def planner(g, start, goal, **k):
         calls.append((np.asarray(start).copy(), k))
-        return plan_path(g, start, goal, **k)
+        return plan_path(g, start, goal, robot_radius=R, **k)
 
-    rp = OnboardReplanner(**kw)
+    rp = OnboardReplanner(**{"robot_radius": R, **kw})
     rp.reset(grid, seg, seg.points[-1], planner, segment_path)
     return rp
 
@@ -151,7 +152,7 @@ def test_replanning_goes_around_a_newly_marked_obstacle():
     seg = straight(grid)
     assert np.abs(seg.points[:, 1] - 1.2).max() < 1e-6  # the old plan runs straight through
     calls = []
-    rp = _replanner(grid, seg, calls, stall_s=1.0, robot_radius=0.17, bev_margin=0.05)
+    rp = _replanner(grid, seg, calls, stall_s=1.0, robot_radius=R, bev_margin=0.05)
     wall = [(0.9 + dx, dy) for dx in (0.01, 0.06) for dy in np.arange(-0.6, 0.6, RES) + 0.01]
     bev = bev_with(wall, inflate_m=0.22)  # a 1.2 m wide board 0.9 m ahead, as the BEV shows it
     pose = np.array([1.0, 1.2, 0.0])
@@ -166,7 +167,7 @@ def test_replanning_goes_around_a_newly_marked_obstacle():
     board_xy = marked.cell_to_world(*board)
     assert board_xy[:, 0].min() >= 1.85 and board_xy[:, 0].max() <= 2.05  # the board at x = 1.9 .. 2.0
     d = np.min(np.hypot(*(new.points[:, None, :] - board_xy[None]).transpose(2, 0, 1)), axis=1)
-    assert d.min() >= 0.17  # clear of the board by the robot radius
+    assert d.min() >= R  # clear of the board by the robot radius
     assert np.abs(new.points[:, 1] - 1.2).max() > 0.6  # it goes around the board's end
     assert len(rp.onboard_obstacles_xy()) == ((rp._marks) & (grid.grid != OCCUPIED)).sum()
 
@@ -201,9 +202,9 @@ def test_start_inside_a_marked_margin_is_cleared_for_the_retry():
 
 def test_bad_parameters_are_one_line():
     with pytest.raises(OdgError, match="replanner.stall_s"):
-        OnboardReplanner(stall_s=0)
+        OnboardReplanner(stall_s=0, robot_radius=R)
     with pytest.raises(OdgError, match="replanner.max_range_m"):
-        OnboardReplanner(max_range_m=-1.0)
+        OnboardReplanner(max_range_m=-1.0, robot_radius=R)
 
 
 def test_no_replanner_never_replans():
@@ -212,7 +213,7 @@ def test_no_replanner_never_replans():
     rp = NoReplanner()
     rp.reset(grid, seg, seg.points[-1], plan_path, segment_path)
     bev = bev_with([(0.9, 0.0)], inflate_m=0.22)
-    assert not rp.active and not rp.needs_bev
+    assert not rp.needs_bev
     assert all(rp.observe(np.array([0.5, 1.2, 0.0]), bev, True, k * 0.25) is None for k in range(400))
     assert rp.events == [] and rp.onboard_obstacles_xy().shape == (0, 2)
 

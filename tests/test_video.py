@@ -49,8 +49,8 @@ def episode_dir(tmp_path_factory, tiny_checkpoint):
 
 
 def test_video_has_one_frame_per_control_step_showing_what_the_robot_saw(episode_dir):
-    from odg.analysis.episode_video import SIZE_PX, EpisodeFrames
-    from odg.analysis.video_streams import VideoStreams
+    from odg.render.episode_video import SIZE_PX, EpisodeFrames
+    from odg.render.video_streams import VideoStreams
     from odg.mapping.grid import OccupancyGrid
 
     rec = json.loads((episode_dir / "episode.json").read_text())
@@ -80,7 +80,7 @@ def test_video_has_one_frame_per_control_step_showing_what_the_robot_saw(episode
 def test_rerun_recording_holds_the_streams_on_the_step_timeline(episode_dir):
     from rerun.chunk import RrdReader
 
-    from odg.eval.rerun_log import ENTITIES
+    from odg.render.rerun_log import ENTITIES
 
     rec = json.loads((episode_dir / "episode.json").read_text())
     reader = RrdReader(episode_dir / "episode.rrd")
@@ -118,22 +118,20 @@ def test_runner_redraws_the_same_video_from_disk(episode_dir, tmp_path):
 
 def test_observer_is_off_by_default_and_never_changes_the_episode(tiny_conf_dir, tiny_checkpoint):
     from odg.eval.capture import StreamCapture
-    from odg.eval.episode import prepare_scene, run_episode
+    from odg.eval.episode import ignore_step, run_episode
     from odg.eval.media import MediaRequest
-    from odg.factory import build_parts, load_policy
+    from odg.factory import build_method, build_parts
 
     cfg = _compose(f"hydra.searchpath=[file://{tiny_conf_dir}]", "env=tiny", f"policy.checkpoint={tiny_checkpoint}",
                    "method=odg_full", "episode.time_budget_s=1.0", "policy.engine=eager")
-    assert MediaRequest.of(cfg).capture(None) is None  # video=false, logger=local: no observer at all
+    req = MediaRequest.of(cfg)
+    assert req.capture(None) is None and req.observer(None) is ignore_step  # video=false, logger=local: no-op
     parts = build_parts(cfg)
-    policy = load_policy(cfg, parts.robot, parts.settings.rate_hz)
     runs = []
-    for cap in (None, StreamCapture(bev=parts.bev, robot_radius=parts.robot.radius)):
-        scene = prepare_scene(parts.layout, 1, planner=parts.planner, segmenter=parts.segmenter, mapper=parts.mapper,
-                              robot=parts.robot, camera=parts.camera)
+    for cap in (ignore_step, StreamCapture(bev=parts.bev, robot_radius=parts.robot.radius)):
+        scene = parts.scene(1)
         try:
-            runs.append(run_episode(scene, policy, parts.guidance, parts.selector, parts.settings, seed=0,
-                                    bev=parts.bev, execution=parts.execution, observer=cap))
+            runs.append(run_episode(scene, build_method(cfg, parts), parts.settings, seed=0, observer=cap))
         finally:
             scene.world.close()
     assert np.array_equal(runs[0].trajectory, runs[1].trajectory)
@@ -190,7 +188,7 @@ def _schedule_xy(m: dict, t_s: np.ndarray) -> np.ndarray:
 
 
 def test_streams_hold_each_mover_where_it_was_when_the_frame_was_taken(dynamic_episode_dir):
-    from odg.analysis.video_streams import VideoStreams
+    from odg.render.video_streams import VideoStreams
 
     rec = json.loads((dynamic_episode_dir / "episode.json").read_text())
     m = rec["moving_obstacles"][0]
@@ -204,9 +202,9 @@ def test_streams_hold_each_mover_where_it_was_when_the_frame_was_taken(dynamic_e
 
 
 def test_panel_c_draws_the_mover_as_a_disc_where_it_is_and_old_streams_still_render(dynamic_episode_dir, tmp_path):
-    from odg.analysis.episode_video import EpisodeFrames
-    from odg.analysis.figures_trajectories import MOVER_COLOR
-    from odg.analysis.video_streams import VideoStreams
+    from odg.render.episode_video import EpisodeFrames
+    from odg.render.trajectories import MOVER_COLOR
+    from odg.render.video_streams import VideoStreams
     from odg.mapping.grid import OccupancyGrid
 
     rec = json.loads((dynamic_episode_dir / "episode.json").read_text())

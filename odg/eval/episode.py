@@ -1,12 +1,14 @@
-"""One episode of DESIGN §1: map once, plan, segment, then the 4 Hz guided control loop.
+"""One episode of docs/architecture.md §1: map once, plan, segment, then the 4 Hz control loop.
 
 :func:`prepare_scene` builds the world, captures the overhead depth (before any post-map
 obstacle exists), maps, plans every path of the layout, places the post-map obstacles on the
 planned routes and computes the true shortest path ℓ. :func:`run_episode` drives the robot until
 it is within ``stop_radius`` of the goal (by its own odometry) or the time budget runs out; the
-same rule holds for every method. Everything between is a plain call on arrays. A replanner
-(``odg.planning.replan``, beyond the paper) may replace the path during the loop; the default
-:class:`~odg.planning.replan.NoReplanner` is never called, so the paper's loop is unchanged.
+same rule holds for every method. The method is one object of typed stages
+(:class:`~odg.eval.method.Method`: perception, selector, replanner, controller), each called once
+per cycle; everything between is a plain call on arrays. A replanner (``odg.planning.replan``,
+beyond the paper) may replace the path during the loop; the paper's
+:class:`~odg.planning.replan.NoReplanner` never does.
 """
 
 from __future__ import annotations
@@ -15,25 +17,22 @@ import math
 import time
 from collections import defaultdict
 from dataclasses import dataclass, field, replace
+from functools import partial
 from typing import Callable
 
 import numpy as np
-import torch
 
-from odg.control.execution import Execution
-from odg.control.pd import pd_control
 from odg.errors import OdgError, PlanningError
-from odg.guidance.base import CostGuidance, GuidanceTarget
-from odg.mapping.bev import traversability_bev
 from odg.mapping.grid import OCCUPIED, UNKNOWN, OccupancyGrid
 from odg.mapping.overhead import overhead_occupancy
 from odg.planning.global_planner import inflated_costmap, plan_path, shortest_path_length
-from odg.planning.replan import NoReplanner, ReplanEvent
+from odg.planning.replan import ReplanEvent
 from odg.planning.segment import Segmentation, segment_path
 from odg.planning.waypoints import ActiveWaypointTracker, body_direction, body_xy
-from odg.policy.runtime import PolicyRunner
+from odg.control.controller import ControlInputs
 from odg.eval.capture import StepObservation
 from odg.eval.contacts import ContactEvent, ContactLog
+from odg.eval.method import Method
 from odg.eval.metrics import EpisodeMetrics, compute_metrics
 from odg.eval.timing import StageClock
 from odg.sim.groundtruth import scene_grid
@@ -59,6 +58,7 @@ class EpisodeSettings:
     waypoint_index: int = 2  # NoMaD deployment: waypoint 2 of the chosen sample
     physics_hz: float = 60.0
     odometry_noise: OdometryNoise = OdometryNoise()
+    end_on_collision: bool = False  # True (episode=barn, the BARN rules): the first contact onset ends the run
 
     def __post_init__(self):
         if not self.rate_hz > 0:
@@ -90,7 +90,7 @@ class Scene:
     true_grid: OccupancyGrid
     shortest_path_m: float
     timings: dict = field(default_factory=dict)
-    planner: Callable = plan_path  # what made ``planned`` / ``segmentation`` (a replanner reuses them)
+    planner: Callable = plan_path  # what made ``planned`` / ``segmentation`` (a replanner reuses them), radius bound
     segmenter: Callable = segment_path
 
     @property
@@ -125,7 +125,7 @@ def build_map(world: World, mapper: Callable = overhead_occupancy) -> tuple[list
 def prepare_scene(
     layout: Layout,
     path_index: int,
-    planner: Callable = plan_path,
+    planner: Callable | None = None,
     segmenter: Callable = segment_path,
     mapper: Callable = overhead_occupancy,
     robot: RobotSpec = RobotSpec(),
@@ -135,8 +135,10 @@ def prepare_scene(
 ) -> Scene:
     """World, overhead map, plans, segmentation, post-map obstacles and ℓ for one episode.
     With ``post_map_obstacles.reseed_per_episode`` the random obstacles are drawn from
-    ``(random.seed, episode_seed)`` instead of ``random.seed`` alone."""
+    ``(random.seed, episode_seed)`` instead of ``random.seed`` alone. ``planner`` (default: the
+    grid planner for ``robot``'s radius) takes ``(grid, start_xy, goal_xy)``."""
     layout.path(path_index)  # validates the index
+    planner = partial(plan_path, robot_radius=robot.radius) if planner is None else planner
     layout = reseeded(layout, episode_seed)
     tm = {}
     t0 = time.perf_counter()
@@ -215,65 +217,37 @@ class EpisodeResult:
         return sum(1 for e in self.replans if e.ok)
 
 
-def _target(pose: np.ndarray, active: np.ndarray, direction: np.ndarray, metres_per_unit: float) -> GuidanceTarget:
-    """What the guidance steers toward: the (selected) direction and the active waypoint, both in
-    the body frame (x forward, y left)."""
-    c, s = math.cos(pose[2]), math.sin(pose[2])
-    rel = active - pose[:2]
-    return GuidanceTarget(direction=np.asarray(direction, dtype=np.float64),
-                          waypoint=np.array([c * rel[0] + s * rel[1], -s * rel[0] + c * rel[1]]),
-                          metres_per_unit=metres_per_unit)
+def ignore_step(observation: StepObservation) -> None:
+    """The default observer: the loop shows its cycles to no one."""
 
 
 def run_episode(
     scene: Scene,
-    policy: PolicyRunner,
-    guidance: CostGuidance,
-    selector,
+    method: Method,
     settings: EpisodeSettings = EpisodeSettings(),
     seed: int = 0,
-    bev: Callable = traversability_bev,
-    replanner=None,
-    execution: Execution = Execution(),
-    memory=None,
-    observer=None,
-    local_planner=None,
+    observer: Callable[[StepObservation], None] = ignore_step,
 ) -> EpisodeResult:
-    """The 4 Hz control loop of DESIGN §1 on a prepared scene. ``replanner`` (default
-    :class:`~odg.planning.replan.NoReplanner`: plan once, as the paper) may replace the path;
-    ``execution`` turns the samples and d̂_trav into the controller's waypoint (default: NoMaD's
-    sample 0); ``memory`` (default None: the paper's per-frame BEV) adds past frames registered
-    by odometry (:class:`~odg.mapping.obstacle_memory.ObstacleMemory`). ``observer`` (default None:
-    not called) gets a :class:`~odg.eval.capture.StepObservation` per cycle (video, Rerun).
-    ``local_planner`` (default None: the policy drives) replaces policy, guidance and PD with a
-    classical planner's ``plan(pose, active, d_hat, bev, dt)`` (:mod:`odg.control.mppi`)."""
+    """The 4 Hz control loop of docs/architecture.md §1 on a prepared scene, one line per stage of
+    ``method`` (:class:`~odg.eval.method.Method`): perception (onboard depth -> BEV), selector
+    (d̂ -> d̂_trav, Eq. 7), replanner (may replace the path from the next cycle on), controller
+    ((v, w) from the guided policy, Eq. 2-6 + execution + PD, or a local planner), physics.
+    ``observer`` gets a :class:`~odg.eval.capture.StepObservation` per cycle (video, Rerun)."""
     world = scene.world
-    robot = world.robot_spec
     dt = 1.0 / settings.rate_hz
     budget = settings.time_budget_s
     if budget is None:
-        budget = settings.budget_factor * scene.shortest_path_m / robot.max_v + settings.budget_offset_s
+        budget = settings.budget_factor * scene.shortest_path_m / world.robot_spec.max_v + settings.budget_offset_s
     max_steps = max(1, int(math.ceil(budget * settings.rate_hz - 1e-9)))
     start, goal = scene.start, scene.goal
     world.spawn_robot(*start)
     odo = Odometry(start, settings.odometry_noise, seed=seed)
     tracker = ActiveWaypointTracker(scene.segmentation.points, scene.segmentation.breakpoints)
-    gen = torch.Generator().manual_seed(int(seed))
-    if local_planner is None:
-        policy.reset()
-    else:  # a classical local planner drives instead of the policy (beyond the paper)
-        local_planner.reset(int(seed))
-    if hasattr(selector, "reset"):  # a stateful selector starts each episode afresh
-        selector.reset()
-    if memory is not None:
-        memory.reset(odo.pose)
-    replanner = NoReplanner() if replanner is None else replanner
+    perception, selector, controller, replanner = method.perception, method.selector, method.controller, method.replanner
+    controller.reset(int(seed))
+    selector.reset()
+    perception.reset(odo.pose)
     replanner.reset(scene.grid, scene.segmentation, goal, scene.planner, scene.segmenter)
-    replanning = bool(getattr(replanner, "active", True))  # NoReplanner: not called at all
-    needs_bev = getattr(selector, "needs_bev", True)  # a pass-through selector needs no BEV
-    uses_waypoint = getattr(selector, "uses_waypoint", False)  # odg/selection/geodesic.py
-    make_bev = needs_bev or local_planner is not None or (replanning and getattr(replanner, "needs_bev", True))
-    guided = guidance.active
 
     traj, odom = [world.true_pose()], [odo.pose.copy()]
     clock, log = StageClock(), defaultdict(list)
@@ -284,72 +258,48 @@ def run_episode(
     wall0 = time.perf_counter()
     steps = 0
     for steps in range(1, max_steps + 1):
-        pose = odo.pose  # odometry pose (known start + relative tracking, §3.3.1)
+        pose, t = odo.pose, (steps - 1) * dt  # odometry pose (known start + relative tracking, §3.3.1)
         with clock("render"):
             active, _ = tracker.update(pose[:2])  # active intermediate waypoint of the path
             d_hat = body_direction(pose, active)  # desired unit direction d̂ (body frame)
             frame = world.onboard_frame()
         with clock("bev_select"):
-            grid = bev(frame.depth.depth, frame.depth.intrinsics, frame.depth.calibration,
-                       robot_radius=robot.radius) if make_bev else None  # BEV traversability map
-            if memory is not None and grid is not None:  # + past frames by odometry (beyond the paper)
-                grid = memory.update(grid, pose, (steps - 1) * dt, robot.radius)
-            if not needs_bev:
-                sel = None
-            elif uses_waypoint:  # a selector that scores headings by the distance to the waypoint
-                sel = selector.select(grid, d_hat, waypoint=body_xy(pose, active))
-            else:
-                sel = selector.select(grid, d_hat)  # d̂_trav (Eq. 7)
-        direction = d_hat if sel is None else sel.direction
-        fallback = bool(sel is not None and sel.fallback)
-        fallbacks += int(fallback)
-        if replanning:  # the new path is followed from the next cycle on
-            with clock("replan"):
-                new = replanner.observe(pose, grid, fallback, (steps - 1) * dt)
-            if new is not None:
-                tracker = ActiveWaypointTracker(new.points, new.breakpoints)
-        if local_planner is not None:  # (v, w) from the planner on the BEV; out.positions_m[0] is its plan
-            with clock("local_plan"):
-                out = local_planner.plan(pose, active, d_hat, grid, dt)
-            v, w, k = out.v, out.w, 0
-            wp = out.plan_xy[min(settings.waypoint_index, len(out.plan_xy) - 1)]
-            log["rollouts"].append(np.round(out.positions_m, 2).tolist())
-        else:
-            with clock("encode"):
-                policy.observe(frame.rgb)  # context of frames, goal masked
-            with clock("sample"):
-                target = _target(pose, active, direction, policy.metres_per_unit)
-                out = policy.act(gen, guidance.bind(target) if guided else None, guidance.guide_steps)  # Eq. 2-6
-            with clock("control"):
-                deviated = sel is not None and (sel.fallback or sel.phi_deg != 0.0)
-                k, wp, turn = execution.waypoint(out.positions_m, target.direction, deviated, settings.waypoint_index)
-                v, w = pd_control(wp, dt=dt, max_v=robot.max_v, max_w=robot.max_w)
-                if turn:
-                    v, w = 0.0, math.copysign(robot.max_w, wp[1])
+            grid = perception.update(frame.depth, pose, t)  # BEV traversability map (None: read by no stage)
+            sel = selector.select(grid, d_hat, waypoint=body_xy(pose, active))  # d̂_trav (Eq. 7)
+        fallbacks += int(sel.fallback)
+        with clock("replan"):  # a new path is followed from the next cycle on
+            new = replanner.observe(pose, grid, sel.fallback, t)
+        if new is not None:
+            tracker = ActiveWaypointTracker(new.points, new.breakpoints)
+        cmd = controller.act(ControlInputs(pose, active, d_hat, sel, frame.rgb, grid, dt), clock)
+        for key, value in cmd.log.items():
+            log[key].append(value)
         with clock("physics"):
-            res = world.step(v, w, dt)
+            res = world.step(cmd.v, cmd.w, dt)
         odo.integrate(res.increments)
         touching = bool(res.touched)
         collisions += int(touching and not in_contact)  # the paper's collision: any contact onset
         in_contact = touching
-        contacts.update(steps, (steps - 1) * dt, res.contacts, res.contact_time_s, world.post_map_positions())
+        contacts.update(steps, t, res.contacts, res.contact_time_s, world.post_map_positions())
         clearance = np.minimum(clearance, res.post_map_clearance_m) if clearance.size else clearance
         traj.append(world.true_pose())
         odom.append(odo.pose.copy())
         log["d_hat"].append(d_hat.tolist())
-        log["direction"].append(np.asarray(direction).tolist())
-        log["phi_deg"].append(None if sel is None else float(sel.phi_deg))
-        log["fallback"].append(bool(fallback))
-        log["sample"].append(int(k))
-        log["waypoint"].append(wp.tolist())
-        log["cmd"].append([v, w])
+        log["direction"].append(np.asarray(sel.direction).tolist())
+        log["phi_deg"].append(None if sel.passthrough else float(sel.phi_deg))
+        log["fallback"].append(bool(sel.fallback))
+        log["sample"].append(cmd.sample)
+        log["waypoint"].append(cmd.waypoint.tolist())
+        log["cmd"].append([cmd.v, cmd.w])
         log["clearance_m"].append(float(res.post_map_clearance_m.min()) if res.post_map_clearance_m.size else None)
-        if observer is not None:  # video / Rerun capture (odg/eval/capture.py)
-            mxy, mr = world.mover_discs((steps - 1) * dt)  # where the movers were at the frame
-            observer(StepObservation(steps, (steps - 1) * dt, traj[-2], odom[-2], frame, grid, d_hat, sel, direction,
-                                     out.positions_m, int(k), wp, (v, w), active, tracker.points, mxy, mr))
+        mxy, mr = world.mover_discs(t)  # where the movers were at the frame
+        observer(StepObservation(steps, t, traj[-2], odom[-2], frame, grid, d_hat,
+                                 None if sel.passthrough else sel, sel.direction, cmd.positions_m, cmd.sample,
+                                 cmd.waypoint, (cmd.v, cmd.w), active, tracker.points, mxy, mr))
         if np.hypot(*(odo.pose[:2] - goal)) <= settings.stop_radius:
             stopped = True
+            break
+        if settings.end_on_collision and collisions:  # the BARN rules: a collision ends the run
             break
     wall = time.perf_counter() - wall0
     traj_a, odom_a = np.asarray(traj), np.asarray(odom)

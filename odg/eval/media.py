@@ -15,7 +15,7 @@ import shlex
 from dataclasses import dataclass
 from pathlib import Path
 
-from odg.analysis.video_streams import STREAMS_NAME, VideoStreams
+from odg.render.video_streams import STREAMS_NAME, VideoStreams
 from odg.errors import OdgError
 from odg.eval.records import RECORD_NAME
 
@@ -61,6 +61,12 @@ class MediaRequest:
 
         return StreamCapture(bev=parts.bev, robot_radius=parts.robot.radius, rate_hz=parts.settings.rate_hz)
 
+    def observer(self, parts):
+        """:meth:`capture`'s observer, or the loop's no-op one when nothing is wanted."""
+        from odg.eval.episode import ignore_step
+
+        return self.capture(parts) if self.wanted else ignore_step
+
     def write(self, out_dir: Path, record: dict, grid, streams: VideoStreams, save_streams: bool = True) -> list[str]:
         """Write the wanted media (and the streams) into ``out_dir``; one summary line each."""
         out_dir = Path(out_dir)
@@ -69,13 +75,13 @@ class MediaRequest:
             p = streams.save(out_dir / STREAMS_NAME)
             lines.append(f"[video] {p.name}: {len(streams)} steps, {p.stat().st_size / 1e3:.0f} kB")
         if self.video:
-            from odg.analysis.episode_video import write_video
+            from odg.render.episode_video import write_video
 
             v = write_video(out_dir / VIDEO_NAME, record, grid, streams)
             lines.append(f"[video] {v.path.name}: {v.frames} frames {v.width}x{v.height} at {v.fps:g} fps, "
                          f"render {v.render_ms_per_frame:.1f} ms/frame, {v.total_s:.1f} s in all")
         if self.rerun:
-            from odg.eval.rerun_log import write_rrd
+            from odg.render.rerun_log import write_rrd
 
             r = write_rrd(out_dir / RRD_NAME, record, grid, streams)
             lines.append(f"[rerun] {r.path.name}: {r.steps} steps, {r.path.stat().st_size / 1e3:.0f} kB in "

@@ -6,8 +6,8 @@ A replanner is stateful and lives for one episode. The episode loop calls
 ``observe(pose, bev, fallback, t_s)`` with the cycle's odometry pose, its BEV traversability grid
 (None when nothing computed one) and whether the selector had to fall back (no admissible heading);
 a returned :class:`~odg.planning.segment.Segmentation` is the new path, on which the loop resets
-its :class:`~odg.planning.waypoints.ActiveWaypointTracker`. ``active = False`` (as
-:class:`NoReplanner`) tells the loop not to call it at all, so the paper's loop is unchanged.
+its :class:`~odg.planning.waypoints.ActiveWaypointTracker`. :class:`NoReplanner` (the paper) always
+returns None, so the paper's loop follows its one plan. The interface is :class:`Replanner`.
 
 :class:`OnboardReplanner`:
 
@@ -28,7 +28,7 @@ its :class:`~odg.planning.waypoints.ActiveWaypointTracker`. ``active = False`` (
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, Protocol
 
 import cv2
 import numpy as np
@@ -68,10 +68,27 @@ class ReplanEvent:
         return d
 
 
+class Replanner(Protocol):
+    """The replanner stage (module docstring). ``needs_bev``: whether ``observe`` reads the BEV;
+    ``events``: every replanning attempt of the episode, in order."""
+
+    needs_bev: bool
+    events: list[ReplanEvent]
+
+    def reset(self, grid: OccupancyGrid, segmentation: Segmentation, goal_xy, planner: Callable,
+              segmenter: Callable) -> None:
+        ...
+
+    def observe(self, pose, bev: BEVGrid | None, fallback: bool, t_s: float) -> Segmentation | None:
+        ...
+
+    def onboard_obstacles_xy(self) -> np.ndarray:
+        ...
+
+
 class NoReplanner:
     """The paper's behaviour: the path planned once on the overhead map is kept."""
 
-    active = False
     needs_bev = False
 
     def __init__(self) -> None:
@@ -89,9 +106,9 @@ class NoReplanner:
 
 
 class OnboardReplanner:
-    """Stall / no-heading triggered replanning on M updated with onboard obstacles (module doc)."""
+    """Stall / no-heading triggered replanning on M updated with onboard obstacles (module doc).
+    ``robot_radius``: the robot's (``conf/robot``, by interpolation in ``conf/replanner``)."""
 
-    active = True
     needs_bev = True
 
     def __init__(
@@ -103,7 +120,8 @@ class OnboardReplanner:
         mark_radius_m: float = 0.05,
         max_range_m: float | None = 3.0,
         clear_start_m: float = 0.3,
-        robot_radius: float = 0.17,
+        *,
+        robot_radius: float,
         bev_margin: float = 0.05,
     ) -> None:
         for name, v in (("stall_s", stall_s), ("no_heading_s", no_heading_s)):

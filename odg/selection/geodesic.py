@@ -39,7 +39,8 @@ from odg.selection.traversability import Selection, TraversabilitySelector
 
 
 class GeodesicSelector(TraversabilitySelector):
-    uses_waypoint = True  # run_episode passes the body-frame active waypoint
+    """Eq. 7's hard rule with the obstacle-aware distance to the (body-frame) waypoint as the
+    soft score (module docstring); the loop passes every selector the waypoint."""
 
     def __init__(self, probe: float = 0.6, w_phi_m_per_rad: float = 0.05, switch_margin_m: float = 0.1,
                  unknown_factor: float = 1.0, obstacle_factor: float = 50.0, inflation_factor: float = 2.0,

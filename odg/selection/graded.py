@@ -39,7 +39,7 @@ class GradedTraversabilitySelector(TraversabilitySelector):
     def reset(self) -> None:
         self._side = 0
 
-    def select(self, bev: BEVGrid, d_hat) -> Selection:
+    def select(self, bev: BEVGrid, d_hat, waypoint=None) -> Selection:
         sel = self._sticky(super().select(bev, d_hat))
         self.last_range = self.near_range
         if sel.fallback:

@@ -37,6 +37,12 @@ class Selection:
     headings_rad: np.ndarray
     costs: np.ndarray
     fallback: bool
+    passthrough: bool = False  # made by the pass-through selector: d̂ unchanged, no fan probed
+
+    @property
+    def deviated(self) -> bool:
+        """The selected heading is not d̂ itself (a deviation, or the fallback rule chose it)."""
+        return self.fallback or self.phi_deg != 0.0
 
 
 def _unit(d_hat) -> np.ndarray:
@@ -46,7 +52,10 @@ def _unit(d_hat) -> np.ndarray:
 
 
 class TraversabilitySelector:
-    """Two-tier direction selector of Eq. 7 (see module docstring)."""
+    """Two-tier direction selector of Eq. 7 (see module docstring); a
+    :class:`~odg.selection.base.Selector`."""
+
+    needs_bev = True
 
     def __init__(
         self,
@@ -72,7 +81,11 @@ class TraversabilitySelector:
             if self.num_headings > 1 else np.zeros(1)
         )
 
-    def select(self, bev: BEVGrid, d_hat) -> Selection:
+    def reset(self) -> None:
+        """Stateless: nothing to forget between episodes."""
+
+    def select(self, bev: BEVGrid, d_hat, waypoint=None) -> Selection:
+        """Eq. 7 on ``bev`` about ``d_hat``; the waypoint is not used by this rule."""
         return self._decide(*self._probe(bev, d_hat))
 
     def _probe(self, bev: BEVGrid, d_hat):
