@@ -4,13 +4,13 @@
     python runners/goal_geometry.py --out docs/results/goal_geometry/v5                     # ~20 s
     python runners/goal_geometry.py --alt-goal-clearance 0.18 --out docs/results/goal_geometry/v10
 
-Trial goals: ``eval_policy.goal_trial_setup`` of seeds 500 .. 500 + ``--trials`` - 1 (the gate's
+Trial goals: ``odg.training.policy_eval.goal_trial_setup`` of seeds 500 .. 500 + ``--trials`` - 1 (the gate's
 500-509, then the fresh trials). Data goals, from ``--data`` (the v5 data by default):
 * ``own``: every recorded frame, as the goal image of an own-route sample (its pose and heading);
 * ``alternatives``: the expert data's rule for the alternatives' goals (``sector_goals``, then the
   planned route's last leg as the goal image's heading), drawn afresh at ``--views`` recorded
   poses in each of ``--rooms`` rooms; ``--alt-goal-clearance`` as ``make_dataset.py``'s.
-Writes ``goal_geometry.json`` (quantiles and the shares under eval_policy's ``GOAL_CLEAR_NEAR_M``
+Writes ``goal_geometry.json`` (quantiles and the shares under policy_eval's ``GOAL_CLEAR_NEAR_M``
 and ``GOAL_VIEW_NEAR_M``, per set, and the trials' values per seed) to ``--out``.
 """
 
@@ -27,17 +27,16 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "runners"))
-
-from eval_policy import GOAL_CLEAR_NEAR_M, GOAL_VIEW_NEAR_M, goal_trial_setup, goal_view_depth  # noqa: E402
 
 from odg.cli import user_errors  # noqa: E402
 from odg.errors import OdgError  # noqa: E402
 from odg.planning.global_planner import inflated_costmap  # noqa: E402
-from odg.policy.datagen import clearance_at  # noqa: E402
-from odg.policy.expert_data import ExpertDataConfig, _plan, add_clutter, sector_goals  # noqa: E402
 from odg.sim.groundtruth import scene_grid  # noqa: E402
 from odg.sim.procgen import generate_office  # noqa: E402
+from odg.sim.world import RobotSpec  # noqa: E402
+from odg.training.datagen import clearance_at  # noqa: E402
+from odg.training.expert_data import ExpertDataConfig, _plan, add_clutter, sector_goals  # noqa: E402
+from odg.training.policy_eval import GOAL_CLEAR_NEAR_M, GOAL_VIEW_NEAR_M, goal_trial_setup, goal_view_depth  # noqa: E402
 
 V5 = ExpertDataConfig(alt_goals=5, alt_fov_deg=270, alt_goal_frames=True)  # make_dataset.py's v5 flags
 
@@ -53,12 +52,15 @@ def describe(clear: np.ndarray, view: np.ndarray) -> dict:
     return out
 
 
-def measure(data: str, trials: int, rooms: int, views: int, alt_goal_clearance: float | None, seed: int = 0) -> dict:
+def measure(data: str, trials: int, rooms: int, views: int, alt_goal_clearance: float | None, seed: int = 0,
+            robot: RobotSpec = RobotSpec()) -> dict:
+    """The trials' and the data's goal geometry; ``robot``: the body the data was recorded with
+    (its radius inflates the plans; default: the TurtleBot 4 of ``conf/robot``)."""
     d = np.load(data)
     poses, room_of = d["poses"], d["traj_ids"] // 1000  # expert data: trajectory id = room seed * 1000 + k
     per_trial = []
     for s in range(500, 500 + trials):
-        st = goal_trial_setup(s)
+        st = goal_trial_setup(s, robot)
         if st is not None:
             per_trial.append({"seed": s, "goal_clearance_m": st["goal_clearance_m"],
                               "goal_view_depth_m": goal_view_depth(st["grid"], st["goal"], st["goal_yaw"])})
@@ -67,16 +69,16 @@ def measure(data: str, trials: int, rooms: int, views: int, alt_goal_clearance: 
     own_view, alt_clear, alt_view = [], [], []
     all_rooms = np.unique(room_of)
     for r in all_rooms:
-        layout, _ = add_clutter(generate_office(int(r), split="train"), np.random.default_rng(int(r)), cfg)
+        layout, _ = add_clutter(generate_office(int(r), split="train"), np.random.default_rng(int(r)), cfg, robot)
         grid = scene_grid(layout)  # the recorded scene: the room and its clutter (record_room_expert's draws)
-        clear = inflated_costmap(grid, robot_radius=0.17).clearance_m
+        clear = inflated_costmap(grid, robot_radius=robot.radius).clearance_m
         idx = np.flatnonzero(room_of == r)
         own_view += [goal_view_depth(grid, poses[i, :2], float(poses[i, 2])) for i in idx]
         if r not in all_rooms[:rooms]:
             continue
         for i in rng.choice(idx, min(views, len(idx)), replace=False):
             for g in sector_goals(poses[i], clear, grid.origin_xy, grid.resolution, rng, cfg):
-                path = None if g is None else _plan(grid, poses[i, :2], g)
+                path = None if g is None else _plan(grid, poses[i, :2], g, robot.radius)
                 if path is None or len(path) < 4:
                     continue
                 alt_clear.append(clearance_at(clear, path[-1], grid.origin_xy, grid.resolution))

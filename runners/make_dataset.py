@@ -7,8 +7,8 @@
     python runners/make_dataset.py --recipe v1 --rooms 64 --out data/sim_dataset.npz   # the v1 data
 
 ``--recipe expert`` (default): DART expert demonstrations with clutter, near-obstacle starts and
-several goals per start (:mod:`odg.policy.expert_data`); ``v1``: the pure-pursuit trajectories
-the ``nomad_sim_v1`` checkpoint was trained on (:mod:`odg.policy.datagen`). Rooms come from :func:`odg.sim.procgen.generate_office` with the ``train`` seed range (never an
+several goals per start (:mod:`odg.training.expert_data`); ``v1``: the pure-pursuit trajectories
+the ``nomad_sim_v1`` checkpoint was trained on (:mod:`odg.training.datagen`). Rooms come from :func:`odg.sim.procgen.generate_office` with the ``train`` seed range (never an
 evaluation layout). Output: one ``.npz`` with ``frames`` (N, 96, 96, 3) uint8, ``poses`` (N, 3)
 and ``traj_ids`` (N,) (and, for ``expert``, the label positions ``labels`` (N, 8, 2); with
 ``--alt-goals K`` also ``alt_labels`` (N, K, 8, 2), the same frames' labels toward K other goals; with
@@ -30,8 +30,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from odg.policy.datagen import DataGenConfig, record_room  # noqa: E402
-from odg.policy.expert_data import ExpertDataConfig, record_room_expert  # noqa: E402
+from odg.sim.world import RobotSpec  # noqa: E402
+from odg.training.datagen import DataGenConfig, record_room  # noqa: E402
+from odg.training.expert_data import ExpertDataConfig, record_room_expert  # noqa: E402
 
 
 def _one(args):
@@ -57,7 +58,7 @@ def main(argv=None) -> int:
                     help="expert only: also render each alternative goal's view (v5: goal-conditioned samples)")
     ap.add_argument("--alt-goal-clearance", type=float, default=None,
                     help="expert only: the alternatives' goals lie at least this far (m, centre) from obstacles "
-                         "(default: the starts' and goals' 0.3; the planner needs 0.17)")
+                         f"(default: the starts' and goals' 0.3; the planner needs the robot radius, {RobotSpec().radius:g} m)")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", default="data/sim_dataset_v2.npz")
     a = ap.parse_args(argv)

@@ -1,4 +1,4 @@
-"""Goal-pose pretraining of the goal encoder (:mod:`odg.policy.goal_pose`); resumable.
+"""Goal-pose pretraining of the goal encoder (:mod:`odg.training.goal_pose`); resumable.
 
     python runners/pretrain_goal.py [key=value ...]                  # e.g. steps=3000 max_minutes=20
     python runners/pretrain_goal.py freeze_encoder=true steps=1500 out_dir=checkpoints/goal_pose_probe_v5
@@ -23,7 +23,7 @@ from omegaconf import OmegaConf  # noqa: E402
 
 from odg.cli import user_errors  # noqa: E402
 from odg.errors import OdgError  # noqa: E402
-from odg.policy.goal_pose import GoalPretrainConfig, pretrain  # noqa: E402
+from odg.training.goal_pose import GoalPretrainConfig, pretrain  # noqa: E402
 
 
 def main(argv=None) -> int:

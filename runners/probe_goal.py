@@ -1,4 +1,4 @@
-"""Does a checkpoint read its goal image? The open-loop probe of :mod:`odg.policy.goal_probe`.
+"""Does a checkpoint read its goal image? The open-loop probe of :mod:`odg.training.goal_probe`.
 
     python runners/probe_goal.py --checkpoint odg/assets/nomad_sim_v5.pth [more ...] [--views 150] [--out DIR]
     python runners/probe_goal.py --resummarize docs/results/goal_probe   # the summaries, from the archived records
@@ -35,7 +35,7 @@ def _print(summ: dict) -> None:
 def resummarize(path: str) -> int:
     """Recompute and print each checkpoint's summary of an archived ``goal_probe.json`` (or its
     folder) from its stored records: the README's probe table rebuilds with this."""
-    from odg.policy.goal_probe import ProbeRecord, summarize_probe
+    from odg.training.goal_probe import ProbeRecord, summarize_probe
 
     p = Path(path)
     p = p / "goal_probe.json" if p.is_dir() else p
@@ -61,11 +61,11 @@ def main(argv=None) -> int:
         if a.resummarize:
             return resummarize(a.resummarize)
         from odg.policy.checkpoint import load_nomad, read_sidecar
-        from odg.policy.dataset import SampleSpec, TrajectoryDataset
-        from odg.policy.goal_probe import probe_view, summarize_probe
+        from odg.training.dataset import SampleSpec, TrajectoryDataset
+        from odg.training.goal_probe import probe_view, summarize_probe
         from odg.policy.sampler import DiffusionSampler
-        from odg.policy.train import TrainConfig
-        from odg.policy.train_common import _split
+        from odg.training.train import TrainConfig
+        from odg.training.train_common import _split
 
         torch.set_num_threads(a.threads)
         if not Path(a.dataset).exists():

@@ -19,7 +19,7 @@ import hydra  # noqa: E402
 from omegaconf import DictConfig, OmegaConf  # noqa: E402
 
 from odg.cli import user_errors  # noqa: E402
-from odg.policy.train import TrainConfig, plot_curve, train  # noqa: E402
+from odg.training.train import TrainConfig, plot_curve, train  # noqa: E402
 
 
 @hydra.main(version_base="1.3", config_path=str(ROOT / "conf"), config_name="train")

@@ -19,8 +19,8 @@ from odg.errors import OdgError
 from odg.planning.global_planner import inflated_costmap, plan_path
 from odg.policy.actions import get_delta, normalize_deltas
 from odg.policy.checkpoint import load_nomad, save_nomad
-from odg.policy.dataset import SampleSpec, TrajectoryDataset
-from odg.policy.expert_data import (
+from odg.training.dataset import SampleSpec, TrajectoryDataset
+from odg.training.expert_data import (
     ExpertDataConfig,
     _near_start,
     add_clutter,
@@ -31,8 +31,8 @@ from odg.policy.expert_data import (
     sector_goals,
 )
 from odg.policy.nomad import build_nomad
-from odg.policy.train import TrainConfig, _losses
-from odg.policy.train_common import prepare_model
+from odg.training.train import TrainConfig, _losses
+from odg.training.train_common import prepare_model
 from odg.sim.groundtruth import scene_grid
 from odg.sim.procgen import generate_office
 from odg.sim.world import RobotSpec
@@ -83,16 +83,16 @@ def test_clutter_lies_on_routes_the_expert_plans_around():
     assert len(added) == len(pairs) >= 2
     g0, g1 = scene_grid(base), scene_grid(lay)
     for o, (a, b) in zip(added, pairs):
-        route = plan_path(g0, a, b).points  # the route it was put on, before it existed
+        route = plan_path(g0, a, b, robot_radius=ROBOT.radius).points  # the route it was put on, before it existed
         assert np.min(np.linalg.norm(route - np.asarray(o.center), axis=1)) < 0.6
-        around = plan_path(g1, a, b).points  # the expert's plan knows it
+        around = plan_path(g1, a, b, robot_radius=ROBOT.radius).points  # the expert's plan knows it
         assert true_clearance(lay, around).min() > ROBOT.radius
 
 
 def test_near_start_faces_an_obstacle_close_by():
     lay = generate_office(5)
     g = scene_grid(lay)
-    clear = inflated_costmap(g, robot_radius=0.17).clearance_m
+    clear = inflated_costmap(g, robot_radius=ROBOT.radius).clearance_m
     rng = np.random.default_rng(0)
     cfg = ExpertDataConfig()
     for _ in range(10):
@@ -108,7 +108,7 @@ def test_alternative_goal_clearance_admits_goals_as_close_as_the_trials_and_defa
     some lie under the default 0.3 m; None draws exactly what the v5 data drew (= clearance)."""
     lay = generate_office(5)
     g = scene_grid(lay)
-    clear = inflated_costmap(g, robot_radius=0.17).clearance_m
+    clear = inflated_costmap(g, robot_radius=ROBOT.radius).clearance_m
     poses = [np.array([x, y, a]) for x, y, a in np.random.default_rng(1).uniform([0.5, 0.5, -3], [5, 5, 3], (40, 3))]
 
     def goals(cfg):

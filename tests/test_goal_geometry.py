@@ -1,4 +1,4 @@
-"""runners/goal_geometry.py: the trial goals' values are eval_policy's, every recorded frame is an
+"""runners/goal_geometry.py: the trial goals' values are odg.training.policy_eval's, every recorded frame is an
 own-route goal view, and the alternatives' goals keep the clearance their rule asks for."""
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from conftest import ROOT  # noqa: F401  (puts the repository on sys.path)
 
 @pytest.fixture(scope="module")
 def tiny_data(tmp_path_factory):
-    from odg.policy.expert_data import ExpertDataConfig, record_room_expert
+    from odg.training.expert_data import ExpertDataConfig, record_room_expert
 
     d = record_room_expert(7, ExpertDataConfig(starts_per_room=1, goals_per_start=1, max_steps_per_traj=12))
     path = tmp_path_factory.mktemp("geo") / "tiny.npz"
@@ -23,8 +23,9 @@ def test_goal_geometry_values(tiny_data):
     import sys
 
     sys.path.insert(0, str(ROOT / "runners"))
-    import eval_policy as ep
     import goal_geometry as gg
+
+    import odg.training.policy_eval as ep
 
     path, d = tiny_data
     res = gg.measure(str(path), trials=2, rooms=1, views=4, alt_goal_clearance=None)

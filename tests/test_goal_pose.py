@@ -1,4 +1,4 @@
-"""Goal-pose pretraining (odg.policy.goal_pose): the relative pose's geometry, the batch's goals
+"""Goal-pose pretraining (odg.training.goal_pose): the relative pose's geometry, the batch's goals
 on the own trajectory, R², and a pretraining run that changes the goal encoder only (or, frozen,
 nothing), exports a strict-loading official state dict and resumes where it stopped."""
 
@@ -11,8 +11,8 @@ import pytest
 import torch
 
 from odg.policy.checkpoint import load_nomad, load_state_dict_file, read_sidecar, save_nomad
-from odg.policy.dataset import SampleSpec, TrajectoryDataset
-from odg.policy.goal_pose import (POSE_SCALE_M, GoalPretrainConfig, pose_batch, pose_targets, pretrain, r2_scores,
+from odg.training.dataset import SampleSpec, TrajectoryDataset
+from odg.training.goal_pose import (POSE_SCALE_M, GoalPretrainConfig, pose_batch, pose_targets, pretrain, r2_scores,
                                   relative_pose)
 from odg.policy.nomad import build_nomad
 

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 import torch
 
-import odg.policy.goal_probe as gp
-from odg.policy.dataset import SampleSpec, TrajectoryDataset
+import odg.training.goal_probe as gp
+from odg.training.dataset import SampleSpec, TrajectoryDataset
 from odg.policy.preprocess import IMAGENET_MEAN, IMAGENET_STD
 
 K, T, N = 3, 8, 12
@@ -134,7 +134,7 @@ def test_probe_runner_gives_every_checkpoint_the_same_views_and_noise(tiny_check
     a, b = rep[str(tiny_checkpoint)], rep[str(twin)]
     assert a["summary"]["views"] == 3 and a["summary"]["pairs"] == 3 * K
     assert a["records"] == b["records"]
-    from odg.policy.train_common import _split
+    from odg.training.train_common import _split
 
     _, val = _split(np.repeat([0, 1], 20), 0.05, 0)
     val_rows = set(np.flatnonzero(np.isin(np.repeat([0, 1], 20), val)).tolist())

@@ -12,9 +12,9 @@ import torch
 
 from odg.policy.actions import to_positions
 from odg.policy.checkpoint import load_nomad, read_sidecar
-from odg.policy.datagen import DataGenConfig, record_room
-from odg.policy.dataset import SampleSpec, TrajectoryDataset, normalize_images
-from odg.policy.train import TrainConfig, train
+from odg.training.datagen import DataGenConfig, record_room
+from odg.training.dataset import SampleSpec, TrajectoryDataset, normalize_images
+from odg.training.train import TrainConfig, train
 from odg.sim.procgen import SEED_OFFSETS, generate_office
 from odg.sim.world import RobotSpec
 
@@ -71,7 +71,7 @@ def test_generator_keeps_its_clearance_on_the_true_scene(monkeypatch):
     wall or furniture of the true geometry (datagen ends a trajectory below that on its raster),
     and every trajectory starts at least ``clearance`` (0.3 m, less half a 5 cm cell) from it.
     Measured over 30 rooms x 2 x 240 steps: min 0.230 m over all poses, 0.305 m at the starts."""
-    import odg.policy.datagen as dg
+    import odg.training.datagen as dg
 
     class _Frame:
         rgb = np.zeros((4, 4, 3), np.uint8)
@@ -331,8 +331,8 @@ def test_goal_aux_head_weighs_goal_conditioned_samples_only_and_stays_out_of_the
 
     from odg.policy.checkpoint import load_state_dict_file
     from odg.policy.nomad import build_nomad
-    from odg.policy.train import GoalAuxHead, _losses
-    from odg.policy.train_common import prepare_model
+    from odg.training.train import GoalAuxHead, _losses
+    from odg.training.train_common import prepare_model
 
     path, _ = tiny_dataset
     d = np.load(path)
@@ -369,9 +369,9 @@ def test_goal_pose_loss_trains_the_goal_encoder_from_a_fitted_head_and_stays_out
     the fitted pairs), the goal encoder moves, the export holds exactly the official keys (strict
     load), the held-out per-distance pose report is written, and it refuses a frozen encoder."""
     from odg.policy.checkpoint import load_state_dict_file
-    from odg.policy.goal_pose import GoalPoseHead, fit_pose_head
+    from odg.training.goal_pose import GoalPoseHead, fit_pose_head
     from odg.policy.nomad import build_nomad
-    from odg.policy.train_common import prepare_model
+    from odg.training.train_common import prepare_model
 
     path, _ = tiny_dataset
     d = np.load(path)

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from odg.policy.dataset import TrajectoryDataset, normalize_images
+from odg.training.dataset import TrajectoryDataset, normalize_images
 from odg.policy.sampler import DiffusionSampler, encode
 
 

@@ -76,18 +76,19 @@ def _sample_free(clear: np.ndarray, origin, res: float, rng: np.random.Generator
     return xy
 
 
-def record_room(seed: int, cfg: DataGenConfig = DataGenConfig(), split: str = "train") -> dict[str, np.ndarray]:
-    """Frames (N, 96, 96, 3) uint8, poses (N, 3) and trajectory ids (N,) of one room."""
+def record_room(seed: int, cfg: DataGenConfig = DataGenConfig(), split: str = "train",
+                robot: RobotSpec = RobotSpec()) -> dict[str, np.ndarray]:
+    """Frames (N, 96, 96, 3) uint8, poses (N, 3) and trajectory ids (N,) of one room, driven by
+    ``robot`` (its radius inflates the plans; default: the TurtleBot 4 of ``conf/robot``)."""
     rng = np.random.default_rng(seed)
     layout = generate_office(seed, split=split)
     grid = scene_grid(layout)
-    cm = inflated_costmap(grid, robot_radius=0.17)
+    cm = inflated_costmap(grid, robot_radius=robot.radius)
     clear = cm.clearance_m
     res, origin = grid.resolution, grid.origin_xy
-    robot = RobotSpec()
     frames, poses, tids = [], [], []
     dt = 1.0 / cfg.rate_hz
-    with World(layout, randomize_colors=rng, onboard=OnboardCameraSpec()) as world:
+    with World(layout, randomize_colors=rng, onboard=OnboardCameraSpec(), robot=robot) as world:
         world.spawn_robot(1.0, 1.0, 0.0)
         for t in range(cfg.trajs_per_room):
             pose = np.array([*_sample_free(clear, origin, res, rng, cfg.clearance), rng.uniform(-np.pi, np.pi)])
@@ -105,7 +106,7 @@ def record_room(seed: int, cfg: DataGenConfig = DataGenConfig(), split: str = "t
                         if np.linalg.norm(goal - pose[:2]) < cfg.min_goal_dist:
                             continue
                         try:
-                            path = plan_path(grid, pose[:2], goal, robot_radius=0.17).points
+                            path = plan_path(grid, pose[:2], goal, robot_radius=robot.radius).points
                             break
                         except Exception:  # unreachable pair: draw another
                             continue

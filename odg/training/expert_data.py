@@ -1,6 +1,6 @@
 """Training data v2: DART-style expert demonstrations that teach avoidance and recovery.
 
-Why v1 (:mod:`odg.policy.datagen`) was weak: its trajectories never came near a wall, never
+Why v1 (:mod:`odg.training.datagen`) was weak: its trajectories never came near a wall, never
 showed a recovery, held no clutter and were driven at about a third of the speed and turn rate
 that the deployment PD controller commands. Here, per room:
 
@@ -40,7 +40,7 @@ from odg.control.pd import pd_control
 from odg.errors import OdgError
 from odg.planning.global_planner import inflated_costmap, plan_path
 from odg.planning.waypoints import body_xy
-from odg.policy.datagen import cell_of, clearance_at, integrate_unicycle as integrate, resize_frame, sample_free_cell
+from odg.training.datagen import cell_of, clearance_at, integrate_unicycle as integrate, resize_frame, sample_free_cell
 from odg.sim.groundtruth import scene_grid
 from odg.sim.layout import Layout, Obstacle
 from odg.sim.procgen import generate_office
@@ -57,7 +57,7 @@ class ExpertDataConfig:
     min_goal_dist: float = 1.5
     clearance: float = 0.3  # ordinary starts and goals: at least this far (centre) from obstacles
     near_start_frac: float = 0.4  # share of starts placed close to an obstacle, facing it
-    near_clearance: tuple[float, float] = (0.21, 0.30)  # centre clearance of a near start (r = 0.17)
+    near_clearance: tuple[float, float] = (0.21, 0.30)  # centre clearance of a near start (for the TurtleBot 4's radius)
     clutter: tuple[int, int] = (1, 4)  # boxes/bins/chairs added per room, on or beside routes
     lookahead: tuple[float, float] = (0.25, 0.55)  # m along the path
     speed_frac: tuple[float, float] = (0.8, 1.0)  # of max_v
@@ -71,13 +71,13 @@ class ExpertDataConfig:
     alt_range: tuple[float, float] = (1.5, 3.0)  # m from the robot
     alt_goal_frames: bool = False  # v5: also render each alternative's goal view (goal-conditioned samples)
     # the alternatives' goals: at least this far (centre) from obstacles; None = ``clearance`` (v5).
-    # The goal trials' goals need only the planner's r = 0.17 (8 of trials 500-539 lie under 0.3).
+    # The goal trials' goals need only the planner's robot radius (8 of trials 500-539 lie under 0.3).
     alt_goal_clearance: float | None = None
 
 
-def _plan(grid, a, b):
+def _plan(grid, a, b, robot_radius: float):
     try:
-        return plan_path(grid, a, b, robot_radius=0.17).points
+        return plan_path(grid, a, b, robot_radius=robot_radius).points
     except OdgError:  # unreachable pair or a point in a lethal cell: the caller draws another
         return None
 
@@ -110,11 +110,13 @@ def expert_rollout(pose: np.ndarray, path: np.ndarray, lookahead: float, speed: 
     return body_xy(pose, out)
 
 
-def add_clutter(layout: Layout, rng: np.random.Generator, cfg: ExpertDataConfig) -> tuple[Layout, list]:
-    """The room with 'clutter' items placed on planned routes between random free points;
-    returns the layout and the routes' endpoint pairs (used as start/goal pairs later)."""
+def add_clutter(layout: Layout, rng: np.random.Generator, cfg: ExpertDataConfig,
+                robot: RobotSpec = RobotSpec()) -> tuple[Layout, list]:
+    """The room with 'clutter' items placed on planned routes (inflated by ``robot``'s radius)
+    between random free points; returns the layout and the routes' endpoint pairs (used as
+    start/goal pairs later)."""
     grid = scene_grid(layout)
-    clear = inflated_costmap(grid, robot_radius=0.17).clearance_m
+    clear = inflated_costmap(grid, robot_radius=robot.radius).clearance_m
     res, origin = grid.resolution, grid.origin_xy
     placed: list[Obstacle] = []
     pairs = []
@@ -125,7 +127,7 @@ def add_clutter(layout: Layout, rng: np.random.Generator, cfg: ExpertDataConfig)
             b = sample_free_cell(clear >= cfg.clearance, origin, res, rng)
             if a is None or b is None or np.linalg.norm(a - b) < 2.5:
                 continue
-            route = _plan(grid, a, b)
+            route = _plan(grid, a, b, robot.radius)
             if route is None or len(route) < 4:
                 continue
             seg = np.linalg.norm(np.diff(route, axis=0), axis=1)
@@ -212,29 +214,31 @@ def _near_start(clear: np.ndarray, origin, res, rng, cfg: ExpertDataConfig) -> n
     return np.array([xy[0], xy[1], to_obstacle + rng.uniform(-math.pi / 4, math.pi / 4)])
 
 
-def record_room_expert(seed: int, cfg: ExpertDataConfig = ExpertDataConfig(), split: str = "train") -> dict[str, np.ndarray]:
+def record_room_expert(seed: int, cfg: ExpertDataConfig = ExpertDataConfig(), split: str = "train",
+                       robot: RobotSpec = RobotSpec()) -> dict[str, np.ndarray]:
     """Frames (N, 96, 96, 3) uint8, poses (N, 3), labels (N, horizon, 2) m and trajectory ids (N,)
-    (and with ``cfg.alt_goals`` the alternatives' ``alt_labels`` (N, K, horizon, 2) m)."""
+    (and with ``cfg.alt_goals`` the alternatives' ``alt_labels`` (N, K, horizon, 2) m), driven by
+    ``robot`` (its radius inflates the plans, its limits bound the expert; default: the TurtleBot 4
+    of ``conf/robot``)."""
     if split != "train":
         raise OdgError(f"training data comes from the train split only, not {split!r}")
     rng = np.random.default_rng(seed)
-    layout, pairs = add_clutter(generate_office(seed, split=split), rng, cfg)
+    layout, pairs = add_clutter(generate_office(seed, split=split), rng, cfg, robot)
     grid = scene_grid(layout)
-    clear = inflated_costmap(grid, robot_radius=0.17).clearance_m
+    clear = inflated_costmap(grid, robot_radius=robot.radius).clearance_m
     res, origin = grid.resolution, grid.origin_xy
-    robot = RobotSpec()
     dt = 1.0 / cfg.rate_hz
     frames, poses, labels, tids, alts = [], [], [], [], []
     goal_frames, goal_idx, goal_steps = [], [], []
     nan_label = np.full((cfg.horizon, 2), np.nan)
     tid = seed * 1000
-    with World(layout, randomize_colors=rng, onboard=OnboardCameraSpec()) as world:
+    with World(layout, randomize_colors=rng, onboard=OnboardCameraSpec(), robot=robot) as world:
         world.spawn_robot(1.0, 1.0, 0.0)
         for k in range(cfg.starts_per_room):
             start = None
             if k < len(pairs):  # a clutter route's own start: the clutter lies ahead
                 a, b = pairs[k]
-                route = _plan(grid, a, b)
+                route = _plan(grid, a, b, robot.radius)
                 if route is not None and len(route) > 2:
                     start = np.array([a[0], a[1], math.atan2(*(route[2] - route[0])[::-1]) + rng.normal(0, 0.3)])
             if start is None and rng.random() < cfg.near_start_frac:
@@ -250,7 +254,7 @@ def record_room_expert(seed: int, cfg: ExpertDataConfig = ExpertDataConfig(), sp
                 if g is not None and np.linalg.norm(g - start[:2]) >= cfg.min_goal_dist:
                     goals.append(g)
             for goal in goals:
-                path = _plan(grid, start[:2], goal)
+                path = _plan(grid, start[:2], goal, robot.radius)
                 if path is None:
                     continue
                 tid += 1
@@ -270,7 +274,7 @@ def record_room_expert(seed: int, cfg: ExpertDataConfig = ExpertDataConfig(), sp
                     tids.append(tid)
                     if cfg.alt_goals:
                         if step_i % cfg.alt_replan_every == 0:
-                            alt_paths = [None if g is None else _plan(grid, pose[:2], g)
+                            alt_paths = [None if g is None else _plan(grid, pose[:2], g, robot.radius)
                                          for g in sector_goals(pose, clear, origin, res, alt_rng, cfg)]
                             if cfg.alt_goal_frames:
                                 alt_frame_of = [_goal_view(world, p, goal_frames) for p in alt_paths]

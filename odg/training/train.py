@@ -10,9 +10,9 @@ torch RNG, which draws the dropout and drop-connect masks, is part of the saved 
 
 Beyond NoMaD, all off by default: ``goal_aux_weight`` (a training-only head on the goal token),
 ``freeze_goal_encoder`` (the goal token's modules keep ``init_from``'s weights, e.g. those
-that :mod:`odg.policy.goal_pose` pretrained on goal poses, while the rest learns to use them) and
+that :mod:`odg.training.goal_pose` pretrained on goal poses, while the rest learns to use them) and
 ``goal_pose_weight`` (the goal encoder trains with the rest, and the goal-pose loss of
-:mod:`odg.policy.goal_pose` stays on beside the official loss, so the token keeps saying where
+:mod:`odg.training.goal_pose` stays on beside the official loss, so the token keeps saying where
 the goal lies while it adapts to the decoder).
 """
 
@@ -34,10 +34,10 @@ from tqdm import tqdm
 
 from odg.errors import OdgError
 from odg.policy.checkpoint import load_into, load_state_dict_file, save_nomad
-from odg.policy.dataset import SampleSpec, TrajectoryDataset, normalize_images
-from odg.policy.goal_pose import GoalPoseHead, distance_report, fit_pose_head, goal_tokens, pose_batch
+from odg.training.dataset import SampleSpec, TrajectoryDataset, normalize_images
+from odg.training.goal_pose import GoalPoseHead, distance_report, fit_pose_head, goal_tokens, pose_batch
 from odg.policy.nomad import build_nomad
-from odg.policy.train_common import _goal_modules, _split, _train_mode, prepare_model, truncate_curve
+from odg.training.train_common import _goal_modules, _split, _train_mode, prepare_model, truncate_curve
 
 
 @dataclass

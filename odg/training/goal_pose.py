@@ -3,7 +3,7 @@ cores can train.
 
 NoMaD's goal token (``compress_goal_enc`` of the EfficientNet over cat(current frame, goal image))
 learns where the goal lies only through the diffusion loss; on our budget it never does (the goal
-probe of :mod:`odg.policy.goal_probe` finds every checkpoint at chance). Here the goal encoder is
+probe of :mod:`odg.training.goal_probe` finds every checkpoint at chance). Here the goal encoder is
 trained alone, on a direct target: the goal frame's pose in the robot frame of the current view
 (x, y over ``POSE_SCALE_M``, cos and sin of the relative heading), for the recorded frame ``d``
 steps ahead on the own trajectory (0 <= d <= ``max_dist``), whose pose the data holds. The rest of
@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from odg.policy.dataset import SampleSpec, TrajectoryDataset, normalize_images, relative_pose
+from odg.training.dataset import SampleSpec, TrajectoryDataset, normalize_images, relative_pose
 
 POSE_SCALE_M = 2.0  # x, y targets in units of 2 m (the goals lie 0-2.7 m ahead)
 
@@ -59,7 +59,7 @@ class GoalPoseHead(torch.nn.Module):
 
 def goal_tokens(model, current: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
     """The NoMaD goal token (B, D) of uint8 current frames and goal frames (B, H, W, 3), for a
-    model in the ``fast`` recipe's channels-last layout (:func:`odg.policy.train_common.prepare_model`)."""
+    model in the ``fast`` recipe's channels-last layout (:func:`odg.training.train_common.prepare_model`)."""
     cur, gl = (normalize_images(x).contiguous(memory_format=torch.channels_last) for x in (current, goal))
     return model.vision_encoder.encode_obsgoal(cur, gl).squeeze(1)
 
@@ -178,7 +178,7 @@ def pretrain(cfg: GoalPretrainConfig, log=print) -> dict:
 
     from odg.policy.checkpoint import load_into, load_state_dict_file, read_sidecar, save_nomad
     from odg.policy.nomad import build_nomad
-    from odg.policy.train_common import _goal_modules, _split, prepare_model, truncate_curve
+    from odg.training.train_common import _goal_modules, _split, prepare_model, truncate_curve
 
     torch.set_num_threads(cfg.threads)
     out = Path(cfg.out_dir)

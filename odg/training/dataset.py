@@ -6,7 +6,7 @@ normalised per-step deltas as NoMaD's data config), a goal frame 0..``max_dist``
 that distance as the label, and with probability ``negative_prob`` a negative: a goal frame from
 another trajectory whose action loss is masked out (distance label = ``max_dist``).
 
-With ``labels`` (expert data, :mod:`odg.policy.expert_data`) the T positions are the stored
+With ``labels`` (expert data, :mod:`odg.training.expert_data`) the T positions are the stored
 expert rollout of each step (metres, robot frame: DART's label) instead of the positions the
 recorded, possibly perturbed, robot went on to reach.
 

@@ -1,4 +1,5 @@
-"""Is the policy good enough? Unguided exploration and goal reaching in unseen rooms.
+"""Is the policy good enough? Unguided exploration and goal reaching in unseen rooms (the
+library of ``runners/eval_policy.py``, its command line)::
 
     python runners/eval_policy.py --rooms 20 --seconds 60 [--checkpoint PATH] [--out DIR] [--masked-goal-control]
     python runners/eval_policy.py --resummarize docs/results/policy_eval_v5   # summary + gates from the archive
@@ -11,7 +12,7 @@ a random free start, for ``--seconds`` of simulated time each:
 * NoMaD exploration (goal masked, sample 0 executed, NoMaD's PD law) against two references
   from the same start: a random-waypoint baseline driven by the same controller (a new random
   heading in ±90° every 2 s; the lower reference) and the scripted expert that drives the
-  training data (:func:`odg.policy.expert_data.expert_command` on planned paths between random
+  training data (:func:`odg.training.expert_data.expert_command` on planned paths between random
   goals, from the true scene; the upper reference). Collisions per minute counted as contact
   onsets and as time in contact (the contact-time fraction), distance travelled per minute;
 * multimodality: mean pairwise distance between the 8 sampled endpoints (m), per cycle;
@@ -27,40 +28,36 @@ the passes by that depth (< :data:`GOAL_VIEW_NEAR_M`: the goal image looks at an
 that clearance (< :data:`GOAL_CLEAR_NEAR_M`: closer to an obstacle than any training goal), each
 with Fisher's exact test.
 
-Prints a table and writes ``policy_eval.json`` (with the quality gates of :data:`GATES` and
-whether each holds), ``policy_eval.png`` (exploration) and ``goal_trials.png`` (every goal trial
-on its room's map) to ``--out``.
+:func:`evaluate` prints a table and writes ``policy_eval.json`` (with the quality gates of
+:data:`GATES` and whether each holds), ``policy_eval.png`` (exploration) and ``goal_trials.png``
+(every goal trial on its room's map) to ``--out``.
+
+The robot is a :class:`~odg.sim.world.RobotSpec` (default: the TurtleBot 4 of ``conf/robot``, the
+body the policy was trained for); its radius is the planner's inflation everywhere here.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import torch
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from odg.cli import user_errors  # noqa: E402
-from odg.config import policy_checkpoint  # noqa: E402
-from odg.control.pd import pd_control  # noqa: E402
-from odg.errors import OdgError  # noqa: E402
-from odg.planning.global_planner import inflated_costmap, plan_path  # noqa: E402
-from odg.policy.checkpoint import load_nomad  # noqa: E402
-from odg.policy.datagen import clearance_at, sample_free_cell  # noqa: E402
-from odg.policy.expert_data import expert_command  # noqa: E402
-from odg.policy.preprocess import transform_frames  # noqa: E402
-from odg.policy.runtime import PolicyRunner  # noqa: E402
-from odg.policy.sampler import encode  # noqa: E402
-from odg.sim.groundtruth import scene_grid  # noqa: E402
-from odg.sim.procgen import generate_office  # noqa: E402
-from odg.sim.world import RobotSpec, World  # noqa: E402
+from odg.control.pd import pd_control
+from odg.errors import OdgError
+from odg.planning.global_planner import inflated_costmap, plan_path
+from odg.policy.checkpoint import load_nomad
+from odg.policy.preprocess import transform_frames
+from odg.policy.runtime import PolicyRunner
+from odg.policy.sampler import encode
+from odg.sim.groundtruth import scene_grid
+from odg.sim.procgen import generate_office
+from odg.sim.world import RobotSpec, World
+from odg.training.datagen import clearance_at, sample_free_cell
+from odg.training.expert_data import expert_command
 
 RATE = 4.0
 DT = 1.0 / RATE
@@ -85,9 +82,9 @@ def check_gates(summary: dict) -> dict:
     return out
 
 
-def _free_start(layout, rng, min_clear=0.45):
+def _free_start(layout, rng, robot: RobotSpec, min_clear=0.45):
     g = scene_grid(layout)
-    clear = inflated_costmap(g, robot_radius=0.17).clearance_m
+    clear = inflated_costmap(g, robot_radius=robot.radius).clearance_m
     xy = sample_free_cell(clear >= min_clear, g.origin_xy, g.resolution, rng)
     return np.array([xy[0], xy[1], rng.uniform(-math.pi, math.pi)]), g, clear
 
@@ -117,7 +114,7 @@ def explore(runner: PolicyRunner, layout, start, steps: int, seed: int, robot: R
     gen = torch.Generator().manual_seed(seed)
     st = _new_state()
     spreads = []
-    with World(layout) as world:
+    with World(layout, robot=robot) as world:
         world.spawn_robot(*start)
         runner.reset()
         traj = [world.true_pose()]
@@ -138,7 +135,7 @@ def expert(layout, start, grid, clear: np.ndarray, steps: int, seed: int, robot:
     ``clear`` >= 0.3 m on the true-scene ``grid``), chained."""
     rng = np.random.default_rng(seed)
     st = _new_state()
-    with World(layout) as world:
+    with World(layout, robot=robot) as world:
         world.spawn_robot(*start)
         traj = [world.true_pose()]
         path = None
@@ -151,7 +148,7 @@ def expert(layout, start, grid, clear: np.ndarray, steps: int, seed: int, robot:
                     if np.linalg.norm(goal - pose[:2]) < 1.5:
                         continue
                     try:
-                        path = plan_path(grid, pose[:2], goal, robot_radius=0.17).points
+                        path = plan_path(grid, pose[:2], goal, robot_radius=robot.radius).points
                         break
                     except Exception:  # unreachable goal (or a start pushed into a lethal cell)
                         continue
@@ -164,7 +161,7 @@ def expert(layout, start, grid, clear: np.ndarray, steps: int, seed: int, robot:
 def random_waypoints(layout, start, steps: int, seed: int, robot: RobotSpec, hold: int = 8) -> dict:
     rng = np.random.default_rng(seed)
     st = _new_state()
-    with World(layout) as world:
+    with World(layout, robot=robot) as world:
         world.spawn_robot(*start)
         traj = [world.true_pose()]
         for k in range(steps):
@@ -183,7 +180,7 @@ def random_waypoints(layout, start, steps: int, seed: int, robot: RobotSpec, hol
 # exploratory (README "Goals further ahead"); it changes no gate
 GOAL_VIEW_NEAR_M = 1.0
 # a goal closer than this (centre) to an obstacle lies where no training goal does: the expert data
-# draws its goals at ExpertDataConfig.clearance = 0.3 m or more (v5); the trials need the planner's 0.17
+# draws its goals at ExpertDataConfig.clearance = 0.3 m or more (v5); the trials need the planner's robot radius
 GOAL_CLEAR_NEAR_M = 0.3
 
 
@@ -199,19 +196,19 @@ def goal_view_depth(grid, xy, yaw: float, max_m: float = 15.0, step_m: float = 0
     return float(r[np.argmax(blocked)]) if blocked.any() else float(max_m)
 
 
-def goal_trial_setup(seed: int) -> dict | None:
+def goal_trial_setup(seed: int, robot: RobotSpec = RobotSpec()) -> dict | None:
     """A goal trial's room, start pose (facing along the planned route), goal 2-3 m away, the
-    goal image's heading (the route's last leg), the planned route and the goal's clearance (m,
-    centre to the nearest obstacle); None if none is found."""
+    goal image's heading (the route's last leg), the planned route (inflated by ``robot``'s
+    radius) and the goal's clearance (m, centre to the nearest obstacle); None if none is found."""
     rng = np.random.default_rng(seed)
     layout = generate_office(seed, split="val", density=0.05)
-    start, grid, clear = _free_start(layout, rng)
+    start, grid, clear = _free_start(layout, rng, robot)
     for _ in range(30):
         yaw = rng.uniform(-math.pi, math.pi)
         dist = rng.uniform(2.0, 3.0)
         goal = start[:2] + dist * np.array([math.cos(yaw), math.sin(yaw)])
         try:
-            planned = plan_path(grid, start[:2], goal, robot_radius=0.17)
+            planned = plan_path(grid, start[:2], goal, robot_radius=robot.radius)
         except Exception:
             continue
         path = planned.points
@@ -227,12 +224,12 @@ def goal_trial_setup(seed: int) -> dict | None:
 
 def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec, use_goal: bool = True) -> dict | None:
     """One goal trial; ``use_goal=False`` drives it with the goal masked (the control)."""
-    setup = goal_trial_setup(seed)
+    setup = goal_trial_setup(seed, robot)
     if setup is None:
         return None
     layout, start, goal, gyaw = (setup[k] for k in ("layout", "start", "goal", "goal_yaw"))
     gen = torch.Generator().manual_seed(seed)
-    with World(layout) as world:
+    with World(layout, robot=robot) as world:
         world.spawn_robot(goal[0], goal[1], gyaw)
         goal_img = transform_frames(world.onboard_frame().rgb)
         world.set_pose(*start)
@@ -265,72 +262,58 @@ def goal_reach(runner: PolicyRunner, seed: int, steps: int, robot: RobotSpec, us
             "trajectory_xy": np.round(xy, 2).tolist()}
 
 
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--checkpoint", default=str(policy_checkpoint()), help="default: policy=nomad_sim's")
-    ap.add_argument("--rooms", type=int, default=20)
-    ap.add_argument("--seconds", type=float, default=60.0)
-    ap.add_argument("--goal-trials", type=int, default=10)
-    ap.add_argument("--goal-seconds", type=float, default=40.0)
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--masked-goal-control", action="store_true",
-                    help="also drive the goal trials with the goal masked (is the goal image used?)")
-    ap.add_argument("--threads", type=int, default=1)
-    ap.add_argument("--out", default="outputs/policy_eval")
-    ap.add_argument("--resummarize", metavar="DIR", help="only print the summary and gates of an archived run")
-    ap.add_argument("--compare", nargs=2, metavar=("DIR_A", "DIR_B"),
-                    help="only compare two archived runs' goal-conditioned passes, paired by trial seed")
-    a = ap.parse_args(argv)
-    with user_errors():
-        if a.resummarize:
-            return resummarize(a.resummarize, a.seed)
-        if a.compare:
-            print(json.dumps(compare(*a.compare, seed=a.seed)))
-            return 0
-        torch.set_num_threads(a.threads)
-        robot = RobotSpec()
-        runner = PolicyRunner(load_nomad(a.checkpoint), max_v=robot.max_v, rate_hz=RATE)
-        steps = int(a.seconds * RATE)
-        rows = []
-        t0 = time.time()
-        for r in range(a.rooms):
-            seed = a.seed + r
-            layout = generate_office(seed, split="val")
-            start, grid, clear = _free_start(layout, np.random.default_rng(seed))
-            e = explore(runner, layout, start, steps, seed, robot)
-            b = random_waypoints(layout, start, steps, seed, robot)
-            x = expert(layout, start, grid, clear, steps, seed, robot)
-            rows.append({"room": seed, "nomad": e, "random": b, "expert": x})
-            print(f"[eval_policy] room {r + 1}/{a.rooms}: nomad {e['collisions']} coll, "
-                  f"{e['contact_time_s']:.1f} s in contact, {e['distance_m']:.1f} m, spread {e['spread_m']:.2f} m"
-                  f" | random {b['collisions']} coll, {b['contact_time_s']:.1f} s, {b['distance_m']:.1f} m"
-                  f" | expert {x['collisions']} coll, {x['contact_time_s']:.1f} s, {x['distance_m']:.1f} m"
-                  f" ({time.time() - t0:.0f}s)", flush=True)
-        goals = _goal_trials(runner, a, robot, use_goal=True)
-        masked = _goal_trials(runner, a, robot, use_goal=False) if a.masked_goal_control else []
-        summ = summarize(rows, goals, masked, seconds=a.seconds, checkpoint=a.checkpoint, threads=a.threads)
-        gates = check_gates(summ)
-        out = Path(a.out)
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "policy_eval.json").write_text(json.dumps({"summary": summ, "gates": gates, "rooms": rows, "goals": goals,
-                                                             "goals_masked": masked}, indent=1))
-        if rows:  # --rooms 0: the goal trials only
-            _plot(rows, out / "policy_eval.png")
-        if goals:
-            _plot_goals(goals, masked, out / "goal_trials.png")
-        _print(summ, gates)
-    return 0
+def evaluate(checkpoint: str, rooms: int = 20, seconds: float = 60.0, goal_trials: int = 10,
+             goal_seconds: float = 40.0, seed: int = 0, masked_goal_control: bool = False, threads: int | None = 1,
+             out: str | Path = "outputs/policy_eval", robot: RobotSpec = RobotSpec()) -> dict:
+    """The whole evaluation of ``checkpoint`` (``runners/eval_policy.py`` without ``--resummarize``
+    or ``--compare``): ``rooms`` val rooms explored for ``seconds`` each by NoMaD and both
+    references, ``goal_trials`` goal trials (and their masked control), the summary and gates
+    printed and written with the records and figures to ``out``; returns ``{"summary", "gates"}``."""
+    if threads is not None:
+        torch.set_num_threads(threads)
+    runner = PolicyRunner(load_nomad(checkpoint), max_v=robot.max_v, rate_hz=RATE)
+    steps = int(seconds * RATE)
+    rows = []
+    t0 = time.time()
+    for r in range(rooms):
+        room = seed + r
+        layout = generate_office(room, split="val")
+        start, grid, clear = _free_start(layout, np.random.default_rng(room), robot)
+        e = explore(runner, layout, start, steps, room, robot)
+        b = random_waypoints(layout, start, steps, room, robot)
+        x = expert(layout, start, grid, clear, steps, room, robot)
+        rows.append({"room": room, "nomad": e, "random": b, "expert": x})
+        print(f"[eval_policy] room {r + 1}/{rooms}: nomad {e['collisions']} coll, "
+              f"{e['contact_time_s']:.1f} s in contact, {e['distance_m']:.1f} m, spread {e['spread_m']:.2f} m"
+              f" | random {b['collisions']} coll, {b['contact_time_s']:.1f} s, {b['distance_m']:.1f} m"
+              f" | expert {x['collisions']} coll, {x['contact_time_s']:.1f} s, {x['distance_m']:.1f} m"
+              f" ({time.time() - t0:.0f}s)", flush=True)
+    goals = run_goal_trials(runner, goal_trials, goal_seconds, seed, robot, use_goal=True)
+    masked = run_goal_trials(runner, goal_trials, goal_seconds, seed, robot, use_goal=False) if masked_goal_control else []
+    summ = summarize(rows, goals, masked, seconds=seconds, checkpoint=checkpoint, threads=threads)
+    gates = check_gates(summ)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "policy_eval.json").write_text(json.dumps({"summary": summ, "gates": gates, "rooms": rows, "goals": goals,
+                                                         "goals_masked": masked}, indent=1))
+    if rows:  # --rooms 0: the goal trials only
+        _plot(rows, out / "policy_eval.png")
+    if goals:
+        _plot_goals(goals, masked, out / "goal_trials.png")
+    _print(summ, gates)
+    return {"summary": summ, "gates": gates}
 
 
-def _goal_trials(runner: PolicyRunner, a, robot: RobotSpec, use_goal: bool) -> list[dict]:
-    """The ``--goal-trials`` goal trials (seeds 500 + seed + g), goal-conditioned or masked."""
+def run_goal_trials(runner: PolicyRunner, trials: int, goal_seconds: float, seed: int, robot: RobotSpec,
+                    use_goal: bool) -> list[dict]:
+    """The ``trials`` goal trials (seeds 500 + seed + g), goal-conditioned or masked."""
     out = []
-    for g in range(a.goal_trials):
-        res = goal_reach(runner, 500 + a.seed + g, int(a.goal_seconds * RATE), robot, use_goal=use_goal)
+    for g in range(trials):
+        res = goal_reach(runner, 500 + seed + g, int(goal_seconds * RATE), robot, use_goal=use_goal)
         if res is not None:
             out.append(res)
             mode = "" if use_goal else ", goal masked"
-            print(f"[eval_policy] goal trial {g + 1}/{a.goal_trials}{mode}: {res['start_dist_m']:.2f} m -> "
+            print(f"[eval_policy] goal trial {g + 1}/{trials}{mode}: {res['start_dist_m']:.2f} m -> "
                   f"{res['final_dist_m']:.2f} m (best {res['best_dist_m']:.2f}) success={res['success']}", flush=True)
     return out
 
@@ -518,6 +501,3 @@ def _plot_goals(goals: list[dict], masked: list[dict], path: Path, cols: int = 1
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())
