@@ -1,6 +1,7 @@
-"""runners/eval_policy.py: the gates read the summary as the issue states them, the summary is
-what the records say (and rebuilds from an archive), and the goal trials' masked control really
-drives with the goal masked (and the goal-conditioned trials not)."""
+"""odg.training.policy_eval (and its command line, runners/eval_policy.py): the gates read the
+summary as the issue states them, the summary is what the records say (and rebuilds from an
+archive), and the goal trials' masked control really drives with the goal masked (and the
+goal-conditioned trials not)."""
 
 from __future__ import annotations
 
@@ -17,6 +18,13 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.fixture(scope="module")
 def ep():
+    import odg.training.policy_eval as ep
+
+    return ep
+
+
+@pytest.fixture(scope="module")
+def cli():
     return load_runner("eval_policy")
 
 
@@ -69,7 +77,7 @@ def _room(collisions, contact_steps, contact_s, dist, spread=0.2):
             "distance_m": dist, "spread_m": spread}
 
 
-def test_summary_and_paired_sign_test_from_the_records(ep, tmp_path, capsys):
+def test_summary_and_paired_sign_test_from_the_records(ep, cli, tmp_path, capsys):
     """summarize: per-minute and per-step rates of the rooms, goal counts, and the masked control
     paired by trial (exact sign test over untied pairs); --resummarize prints it from an archive."""
     rows = [{"room": k, "nomad": _room(2, 24, 6.0, 15.0, 0.3 + 0.1 * k), "random": _room(4, 120, 30.0, 12.0),
@@ -94,7 +102,7 @@ def test_summary_and_paired_sign_test_from_the_records(ep, tmp_path, capsys):
     assert abs(s["goal_success_mcnemar_p"] - 0.5) < 1e-12
     (tmp_path / "policy_eval.json").write_text(json.dumps(
         {"summary": {**s, "threads": None}, "rooms": rows, "goals": goals, "goals_masked": masked}))
-    assert ep.main(["--resummarize", str(tmp_path)]) == 0
+    assert cli.main(["--resummarize", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "goal_closer_than_masked_p      0.062" in out and "gate goal_reached_count >= 7: 3.000 FAILS" in out
 
@@ -142,7 +150,7 @@ def test_passes_split_by_goal_view_with_fisher_exact_test(ep):
     assert s["goal_view_fisher_p"] == fisher_exact([[1, 2], [3, 1]]).pvalue  # unchanged
 
 
-def test_compare_pairs_two_runs_by_trial_seed_with_exact_mcnemar(ep, tmp_path, capsys):
+def test_compare_pairs_two_runs_by_trial_seed_with_exact_mcnemar(ep, cli, tmp_path, capsys):
     from scipy.stats import binomtest
 
     def archive(name, bests, seeds):
@@ -158,4 +166,4 @@ def test_compare_pairs_two_runs_by_trial_seed_with_exact_mcnemar(ep, tmp_path, c
     # pairs by seed: 500 (pass, fail) 501 (pass, pass) 502 (fail, fail) 503 (pass, pass) 504 (pass, fail) 505 (fail, fail)
     assert (r["trials"], r["a_passes"], r["b_passes"], r["only_a"], r["only_b"]) == (6, 4, 2, 2, 0)
     assert r["mcnemar_p"] == binomtest(2, 2).pvalue == 0.5
-    assert ep.main(["--compare", a, b]) == 0 and json.loads(capsys.readouterr().out)["only_a"] == 2
+    assert cli.main(["--compare", a, b]) == 0 and json.loads(capsys.readouterr().out)["only_a"] == 2
