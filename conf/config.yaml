@@ -32,9 +32,9 @@ video: false     # write episode.mp4 (+ video_streams.npz to redraw it: runners/
 hydra:
   callbacks:
     results_csv:
-      _target_: odg.eval.callbacks.WriteResultsCsv
+      _target_: odg.callbacks.WriteResultsCsv
     progress:  # one line for a whole multirun on stderr: done/total, failed, skipped, ETA
-      _target_: odg.eval.callbacks.SweepProgress
+      _target_: odg.callbacks.SweepProgress
   run:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}_${method.name}_${env.name}_p${path}_s${seed}
   sweep:

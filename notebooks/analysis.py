@@ -41,9 +41,10 @@ if "ipykernel" not in sys.modules:
 import matplotlib.pyplot as plt
 import numpy as np
 
-from odg.analysis.results import METHOD_TEXT, ordered_envs, ordered_methods, read_results_csv, write_results_csv
+from odg.analysis.results import read_results_csv, write_results_csv
+from odg.labels import METHOD_TEXT, ordered_envs, ordered_methods
 from odg.analysis.tables import summary_text, table_markdown
-from odg.analysis.figures_trajectories import METHOD_COLORS, method_color
+from odg.render.trajectories import METHOD_COLORS, method_color
 
 SWEEP_DIR = Path(os.environ.get("ODG_SWEEP_DIR", "multirun/paper"))
 csv_path = SWEEP_DIR / "results.csv"

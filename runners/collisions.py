@@ -26,7 +26,7 @@ def summary_markdown(records: list[dict]) -> tuple[str, list]:
     import numpy as np
 
     from odg.analysis.collision_causes import CAUSES, breakdown
-    from odg.analysis.results import ordered_methods
+    from odg.labels import ordered_methods
 
     by_method = defaultdict(list)
     for r in records:

@@ -58,7 +58,7 @@ class SweepContext:
 def fig6_trajectories(ctx: SweepContext) -> list[Path]:
     """Paper Fig. 6: one PNG per env/path."""
     from odg.analysis.figures_trajectories import figure_for
-    from odg.analysis.results import ordered_envs
+    from odg.labels import ordered_envs
 
     written = []
     recs = [r for r in ctx.records if r.get("env") is not None and r.get("path") is not None]
@@ -144,7 +144,7 @@ def episode_contacts(episode_dir: Path, out_dir: Path) -> Path:
     filled, grazes hollow, labelled with the control step)."""
     import json
 
-    from odg.analysis.figures_trajectories import save_episode_figure
+    from odg.render.trajectories import save_episode_figure
     from odg.errors import OdgError
     from odg.mapping.grid import OccupancyGrid
 

@@ -39,20 +39,20 @@ def main(argv=None) -> int:
         if args.png is not None:
             import imageio.v3 as iio
 
-            from odg.analysis.episode_video import EpisodeFrames
+            from odg.render.episode_video import EpisodeFrames
 
             if not 0 <= args.frame < len(streams):
                 raise OdgError(f"--frame {args.frame}: the episode has frames 0..{len(streams) - 1}")
             iio.imwrite(args.png, EpisodeFrames(record, grid, streams).render(args.frame))
             print(f"[video] {args.png}: frame {args.frame} of {len(streams)}")
             return 0
-        from odg.analysis.episode_video import write_video
+        from odg.render.episode_video import write_video
 
         v = write_video(args.out or args.episode_dir / VIDEO_NAME, record, grid, streams)
         print(f"[video] {v.path}: {v.frames} frames {v.width}x{v.height} at {v.fps:g} fps, "
               f"render {v.render_ms_per_frame:.1f} ms/frame, {v.total_s:.1f} s in all")
         if args.rerun:
-            from odg.eval.rerun_log import write_rrd
+            from odg.render.rerun_log import write_rrd
 
             r = write_rrd(args.episode_dir / RRD_NAME, record, grid, streams)
             print(f"[rerun] {r.path}: {r.steps} steps in {r.total_s:.1f} s (view: rerun {r.path})")

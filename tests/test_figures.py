@@ -155,7 +155,7 @@ def test_empty_sweep_exit_2(tmp_path, script):
 
 
 def test_plot_episode(tmp_path):
-    from odg.analysis.figures_trajectories import plot_episode, save_episode_figure
+    from odg.render.trajectories import plot_episode, save_episode_figure
 
     rec = _episode("odg_full", "randobs", 1, 0)
     fig = plot_episode(rec, _grid())

@@ -27,7 +27,7 @@ from conftest import ROOT, TINY_ENV, run_cli
 def one_line_error(r, *needles: str) -> str:
     """Assert the run failed with exactly one ``error: ...`` line naming every needle."""
     assert r.returncode != 0, (r.returncode, r.stdout[-2000:], r.stderr[-2000:])
-    # a sweep's progress lines (odg/eval/sweep_monitor.py) are not error output
+    # a sweep's progress lines (odg/analysis/sweep_monitor.py) are not error output
     lines = [ln for ln in r.stderr.splitlines() if ln.strip() and not ln.startswith("[sweep] ")]
     assert len(lines) == 1, r.stderr
     line = lines[0]

@@ -19,9 +19,9 @@ from conftest import ROOT, run_cli
 from odg.analysis.archive import collect_records, load_archive
 from odg.analysis.sweep_progress import (STATUS_NAME, Progress, count_progress, eta_seconds, format_duration,
                                          jobs_of_config, progress_line, sweep_cells, sweep_jobs)
-from odg.eval.callbacks import SweepProgress
+from odg.callbacks import SweepProgress
 from odg.eval.records import write_json_atomic
-from odg.eval.sweep_monitor import SweepMonitor
+from odg.analysis.sweep_monitor import SweepMonitor
 
 BASIC = "hydra._internal.core_plugins.basic_sweeper.BasicSweeper"
 

@@ -18,8 +18,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from odg.errors import OdgError
-from odg.analysis.figures_trajectories import METHOD_COLORS, method_color
-from odg.analysis.results import METHOD_TEXT, ordered_methods
+from odg.render.trajectories import METHOD_COLORS, method_color
+from odg.labels import METHOD_TEXT, ordered_methods
 
 AGG_COLUMNS = ("method", "noise_level", "n", "SR", "SR_se", "closeness_m", "closeness_se")
 

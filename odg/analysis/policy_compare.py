@@ -45,7 +45,7 @@ def compare_policies(before: pd.DataFrame, after: pd.DataFrame) -> tuple[list[Po
     """Every method present in both frames (``records_to_frame(..., with_env_seed=True)``) x
     every metric of :data:`METRICS`; returns the deltas (Holm-adjusted) and how many matched
     episode pairs have a different ``condition`` hash (reported, not excluded)."""
-    from odg.analysis.results import ordered_methods
+    from odg.labels import ordered_methods
 
     methods = ordered_methods(sorted(set(before["method"]) & set(after["method"])))
     out, cond_diff = [], 0
@@ -75,7 +75,7 @@ def _fmt_p(p: float) -> str:
 
 def deltas_markdown(deltas: list[PolicyDelta], labels: tuple[str, str] = ("before", "after")) -> str:
     """One row per method: each metric ``before → after`` and the paired Δ (raw p, Holm)."""
-    from odg.analysis.results import METHOD_TEXT
+    from odg.labels import METHOD_TEXT
 
     b, a = labels
     dec = {"SR": 2, "Clo.": 3, "CR": 2, "SPL": 3}
@@ -117,7 +117,8 @@ def replay_agreement(before: list[dict], after: list[dict]) -> list[ReplayAgreem
     """Per method, the episodes of two record lists paired on (env, layout seed, path, seed)."""
     import numpy as np
 
-    from odg.analysis.results import env_seed_of, ordered_methods
+    from odg.analysis.results import env_seed_of
+    from odg.labels import ordered_methods
 
     def key(r):
         return r["method"], r["env"], env_seed_of(r), r["path"], r["seed"]
@@ -136,7 +137,7 @@ def replay_agreement(before: list[dict], after: list[dict]) -> list[ReplayAgreem
 
 
 def agreement_markdown(rows: list[ReplayAgreement], labels: tuple[str, str] = ("before", "after")) -> str:
-    from odg.analysis.results import METHOD_TEXT
+    from odg.labels import METHOD_TEXT
 
     return (f"\nSame trajectory ({labels[0]} vs {labels[1]}, every step within 1 mm), per method: "
             + "; ".join(f"{METHOD_TEXT.get(r.method, r.method)} {r.identical}/{r.n} "

@@ -186,7 +186,7 @@ def describe_clusters(labels) -> str:
 def method_estimates(df: pd.DataFrame, **kw) -> dict[str, dict[str, Estimate]]:
     """``{method: {metric label: Estimate}}`` over all rows of ``df`` (paper method order),
     CIs over the clusters of :func:`cluster_labels`."""
-    from odg.analysis.results import ordered_methods
+    from odg.labels import ordered_methods
 
     cl = cluster_labels(df)
     out = {}
@@ -255,7 +255,7 @@ def paired_comparisons(df: pd.DataFrame, reference: str = REFERENCE, **kw) -> li
     """:func:`paired_comparison` of ``reference`` against every other method, every metric
     (empty if ``reference`` is absent), with ``p_holm`` adjusted over this whole list (the
     family: all comparisons x metrics of ``df``)."""
-    from odg.analysis.results import ordered_methods
+    from odg.labels import ordered_methods
 
     if reference not in set(df["method"]):
         return []

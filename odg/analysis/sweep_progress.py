@@ -1,7 +1,7 @@
 """Progress of a sweep, read from its files only (any launcher: the workers are other processes).
 
 Each job of a multirun leaves :data:`STATUS_NAME` in its run dir when it ends
-(:class:`odg.eval.callbacks.SweepProgress`): ``{"status": "done" | "skipped" | "failed",
+(:class:`odg.callbacks.SweepProgress`): ``{"status": "done" | "skipped" | "failed",
 "session": ...}``, ``skipped`` = its complete record existed already (resumed). :func:`count_progress`
 counts them for one session; :func:`progress_line` is the line the sweep prints. The number of
 jobs is the basic sweeper's cartesian product of ``hydra.sweeper.params`` and the command line
@@ -228,7 +228,7 @@ def sweep_cells(sweep_dir: str | Path, records: list[dict] | None = None) -> Swe
         t[0] += 1
         t[1] += seen.get(key) == "done"
         t[2] += seen.get(key) == "failed"
-    from odg.analysis.results import ordered_envs, ordered_methods
+    from odg.labels import ordered_envs, ordered_methods
 
     m_rank = {m: i for i, m in enumerate(ordered_methods(c[0] for c in tally))}
     e_rank = {e: i for i, e in enumerate(ordered_envs(c[1] for c in tally))}

@@ -13,7 +13,7 @@ import math
 
 import pandas as pd
 
-from odg.analysis.results import METHOD_LATEX, METHOD_TEXT, ordered_envs, ordered_methods
+from odg.labels import METHOD_LATEX, METHOD_TEXT, ordered_envs, ordered_methods
 
 #: (column label, source column, decimals, higher is better)
 METRICS: tuple[tuple[str, str, int, bool], ...] = (

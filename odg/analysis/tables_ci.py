@@ -17,7 +17,7 @@ import pandas as pd
 
 from odg.analysis import pvalues as PV
 from odg.analysis import stats as S
-from odg.analysis.results import METHOD_LATEX, METHOD_TEXT, ordered_envs
+from odg.labels import METHOD_LATEX, METHOD_TEXT, ordered_envs
 from odg.analysis.tables import METRICS as PAPER_METRICS
 from odg.analysis.tables import env_title, latex_escape
 

@@ -3,7 +3,7 @@
 :func:`odg.eval.episode.run_episode` takes ``observer=None`` (the default: nothing is built or
 called, the loop is unchanged); with one, it calls ``observer(StepObservation(...))`` once per
 control cycle, after the command was executed. :class:`StreamCapture` copies the few arrays a
-video needs (:class:`odg.analysis.video_streams.VideoStreams`); drawing happens after the
+video needs (:class:`odg.render.video_streams.VideoStreams`); drawing happens after the
 episode, outside the loop's timing (:mod:`odg.eval.media`).
 """
 
@@ -14,7 +14,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from odg.analysis.video_streams import VideoStreams
+from odg.render.video_streams import VideoStreams
 
 
 @dataclass(frozen=True)

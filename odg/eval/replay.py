@@ -1,6 +1,6 @@
 """Paper Figs. 5 and 7 re-created from an episode record: the scene is rebuilt deterministically
 from the record's config, the robot is placed at a recorded pose, and the policy (Fig. 5) or the
-selector (Fig. 7) is run there again. The drawing is :mod:`odg.analysis.figures_guidance`.
+selector (Fig. 7) is run there again. The drawing is :mod:`odg.render.figures_guidance`.
 """
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ import torch
 from matplotlib.figure import Figure
 from omegaconf import OmegaConf
 
-from odg.analysis.figures_guidance import guidance_samples_figure, selection_figure
+from odg.render.figures_guidance import guidance_samples_figure, selection_figure
 from odg.planning.waypoints import ActiveWaypointTracker, body_direction
 
 

@@ -97,6 +97,6 @@ def save_outputs(out_dir: Path, rec: dict, scene: Scene, plot: bool = True) -> N
     scene.grid.save_npz(tmp)
     os.replace(tmp, out_dir / "map.npz")
     if plot:
-        from odg.analysis.figures_trajectories import save_episode_figure
+        from odg.render.trajectories import save_episode_figure
 
         save_episode_figure(rec, scene.grid, out_dir / "trajectory.png")

@@ -1,9 +1,12 @@
-"""Trajectory figures: paper Fig. 6 (all runs of one env + path) and per-episode plots.
+"""Trajectories drawn from episode records: the drawing pieces (grid, obstacles, plan, replans,
+runs, movers, contacts), the method colours, and one episode's figure (its ``trajectory.png``,
+written by the loop's report). Paper Fig. 6 (all runs of one env + path) is
+:mod:`odg.analysis.figures_trajectories`, drawn with these pieces.
 
 Everything is drawn on :class:`matplotlib.figure.Figure` objects with an Agg canvas attached, so
 no pyplot state or interactive backend is involved (``fig.savefig(path)`` works headless).
 
-Records are the ``episode.json`` dicts (see :func:`odg.analysis.results.collect_records`); used keys:
+Records are the ``episode.json`` dicts (see :func:`odg.analysis.archive.collect_records`); used keys:
 ``method, env, path, seed, trajectory [[x, y, yaw], ...], planned_path [[x, y], ...],
 breakpoints [int, ...], start [x, y, yaw], goal [x, y], post_map_obstacles [[[x, y], ...], ...],
 success, closeness_m, path_length_m, collisions, spl`` and, for a replanning method,
@@ -23,7 +26,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Polygon
 
-from odg.analysis.results import METHOD_TEXT, ordered_methods
+from odg.labels import METHOD_TEXT
 
 #: Fixed method colours (paper Fig. 6): NoMaD pink, NaviDiffusor blue, ablation orange, full red.
 METHOD_COLORS: dict[str, str] = {
@@ -43,7 +46,6 @@ PLANNED_COLOR = "#2ca02c"
 REPLANNED_COLOR = "#17becf"  # cyan: replanned paths (beyond the paper)
 ONBOARD_COLOR = "#ff7f0e"  # orange: obstacle cells the replanner wrote into the map
 GOAL_COLOR = "#00a000"
-ENV_TITLE = {"noobs": "Env-NoObs", "randobs": "Env-RandObs"}
 # grid value + 1 -> colour: unknown (-1) grey, free (0) white, occupied (1) black
 GRID_CMAP = ListedColormap(["#b0b0b0", "#ffffff", "#000000"])
 
@@ -52,13 +54,15 @@ def method_color(method: str, extra_index: int = 0) -> str:
     return METHOD_COLORS.get(method, _EXTRA_COLORS[extra_index % len(_EXTRA_COLORS)])
 
 
-def _new_figure(figsize=(7.0, 6.0)) -> Figure:
+def new_figure(figsize=(7.0, 6.0)) -> Figure:
+    """A figure with an Agg canvas attached (no pyplot state)."""
     fig = Figure(figsize=figsize, dpi=120)
     FigureCanvasAgg(fig)
     return fig
 
 
-def _xy(a, ncol: int = 2) -> np.ndarray:
+def as_xy(a, ncol: int = 2) -> np.ndarray:
+    """A record's point list as an (N, ncol) float array ((0, ncol) for None or empty)."""
     arr = np.asarray(a if a is not None else [], dtype=np.float64)
     if arr.size == 0:
         return np.zeros((0, ncol))
@@ -78,7 +82,7 @@ def _unique_obstacles(records) -> list[np.ndarray]:
     seen, out = set(), []
     for r in records:
         for poly in r.get("post_map_obstacles") or []:
-            p = _xy(poly)
+            p = as_xy(poly)
             if len(p) < 3:
                 continue
             key = tuple(np.round(p, 4).ravel().tolist())
@@ -99,7 +103,7 @@ def draw_obstacles(ax, records) -> bool:
 
 def draw_plan(ax, record) -> None:
     """Planned global path (dashed) with its RDP breakpoints, start A and goal B (green star)."""
-    plan = _xy(record.get("planned_path"))
+    plan = as_xy(record.get("planned_path"))
     if len(plan):
         ax.plot(plan[:, 0], plan[:, 1], ls="--", lw=1.4, color=PLANNED_COLOR, zorder=3,
                 label="planned path")
@@ -125,11 +129,11 @@ def draw_plan(ax, record) -> None:
 def draw_replans(ax, record) -> None:
     """Obstacle cells marked onboard (small orange squares) and every replanned path (dotted
     cyan, its start a small circle) of one replanning episode; nothing for other records."""
-    marks = _xy(record.get("onboard_obstacles"))
+    marks = as_xy(record.get("onboard_obstacles"))
     if len(marks):
         ax.plot(marks[:, 0], marks[:, 1], ls="none", marker="s", ms=1.5, color=ONBOARD_COLOR, alpha=0.8,
                 zorder=2, label="marked onboard")
-    paths = [_xy(e.get("planned_path")) for e in record.get("replan_events") or [] if e.get("ok")]
+    paths = [as_xy(e.get("planned_path")) for e in record.get("replan_events") or [] if e.get("ok")]
     for i, p in enumerate(q for q in paths if len(q)):
         ax.plot(p[:, 0], p[:, 1], ls=":", lw=1.4, color=REPLANNED_COLOR, zorder=3,
                 label=f"replanned path (x{len(paths)})" if i == 0 else None)
@@ -152,7 +156,7 @@ def draw_run(ax, record, color: str, *, annotate: bool = True, k: int = 0, n: in
              lw: float = 1.6) -> None:
     """One run's trajectory and its termination cross, annotated ``L=.. m, d=.. m``; the labels of
     the ``n`` runs on one axes are fanned out vertically by the run index ``k`` (with leader lines)."""
-    traj = _xy(record.get("trajectory"))
+    traj = as_xy(record.get("trajectory"))
     if not len(traj):
         return
     ax.plot(traj[:, 0], traj[:, 1], color=color, lw=lw, alpha=0.9, zorder=5,
@@ -167,14 +171,15 @@ def draw_run(ax, record, color: str, *, annotate: bool = True, k: int = 0, n: in
                     arrowprops=dict(arrowstyle="-", lw=0.5, color=color, shrinkA=0, shrinkB=2))
 
 
-def _limits(ax, grid, records) -> None:
+def set_limits(ax, grid, records) -> None:
+    """Equal-aspect axes in metres over ``grid`` (or, without one, over the records' geometry)."""
     if grid is not None:
         x0, x1, y0, y1 = grid.extent
     else:
         pts = [np.zeros((0, 2))]
         for r in records:
-            pts += [_xy(r.get("trajectory")), _xy(r.get("planned_path"))]
-            pts += [_xy([r[k]]) for k in ("start", "goal") if r.get(k) is not None]
+            pts += [as_xy(r.get("trajectory")), as_xy(r.get("planned_path"))]
+            pts += [as_xy([r[k]]) for k in ("start", "goal") if r.get(k) is not None]
         allp = np.concatenate(pts)
         if not len(allp):
             return
@@ -184,52 +189,6 @@ def _limits(ax, grid, records) -> None:
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-
-
-def plot_trajectories(ax, grid, records, *, annotate: bool = True, legend: bool = True,
-                      colors: dict[str, str] | None = None) -> None:
-    """Paper Fig. 6 panel on ``ax``: grid (may be None), post-map obstacles, planned path with
-    breakpoints, start, goal star, and every run of ``records`` (one env + path) in its method's
-    colour with an annotated termination cross. Methods are drawn in paper order, so the full
-    method (red) lies on top of its ablation (orange)."""
-    records = list(records)
-    colors = dict(METHOD_COLORS, **(colors or {}))
-    draw_grid(ax, grid)
-    draw_obstacles(ax, records)
-    if records:
-        draw_plan(ax, records[0])
-    methods = ordered_methods({r.get("method", "?") for r in records})
-    extra = 0
-    handles = []
-    k = 0
-    n = sum(1 for r in records if len(_xy(r.get("trajectory"))))
-    for m in methods:
-        if m in colors:
-            c = colors[m]
-        else:
-            c = method_color(m, extra)
-            extra += 1
-        runs = sorted((r for r in records if r.get("method", "?") == m), key=lambda r: r.get("seed", 0))
-        for r in runs:
-            draw_run(ax, r, c, annotate=annotate, k=k, n=n)
-            k += 1
-        handles.append(Line2D([], [], color=c, lw=2, label=f"{METHOD_TEXT.get(m, m)} (n={len(runs)})"))
-    _limits(ax, grid, records)
-    if legend:
-        h, _ = ax.get_legend_handles_labels()
-        extra_h = [Line2D([], [], ls="none", marker="x", color="black", mew=2, label="termination")]
-        ax.legend(handles=handles + h + extra_h, loc="best", fontsize=6.5, framealpha=0.85)
-
-
-def figure_for(env: str, path: int, records, grid) -> Figure:
-    """Fig. 6 for one env + path: all seeds of all methods in ``records`` with that env/path."""
-    sel = [r for r in records if r.get("env") == env and int(r.get("path", -1)) == int(path)]
-    fig = _new_figure()
-    ax = fig.add_subplot(1, 1, 1)
-    plot_trajectories(ax, grid, sel)
-    ax.set_title(f"{ENV_TITLE.get(env, env)} — Path {path}")
-    fig.tight_layout()
-    return fig
 
 
 CONTACT_STYLE = {"post_map_obstacle": ("X", "#d62728"), "furniture": ("s", "#8c564b"), "wall": ("^", "#7f7f7f"),
@@ -271,7 +230,7 @@ def plot_episode(record, grid) -> Figure:
     """One episode (e.g. its ``trajectory.png``): grid, obstacles, planned path, breakpoints,
     start, goal star, trajectory, termination cross, contact points; title with
     method/env/path/seed and metrics."""
-    fig = _new_figure((6.0, 5.6))
+    fig = new_figure((6.0, 5.6))
     ax = fig.add_subplot(1, 1, 1)
     m = record.get("method", "?")
     color = method_color(m)
@@ -282,7 +241,7 @@ def plot_episode(record, grid) -> Figure:
     draw_replans(ax, record)
     draw_run(ax, record, color, annotate=True)
     draw_contacts(ax, record)
-    _limits(ax, grid, [record])
+    set_limits(ax, grid, [record])
     ax.set_title(
         f"{m} | {record.get('env', '?')} | path {record.get('path', '?')} | seed {record.get('seed', '?')}\n"
         f"success={bool(record.get('success'))}  d={_fmt(record.get('closeness_m'), 3)} m  "

@@ -1,7 +1,7 @@
 """``logger=rerun``: an episode as a Rerun recording (``episode.rrd`` in the run dir), scrubbable
 by control step or sim time in the Rerun viewer (``rerun episode.rrd``).
 
-Drawn from the same :class:`~odg.analysis.video_streams.VideoStreams` as the video. Entities
+Drawn from the same :class:`~odg.render.video_streams.VideoStreams` as the video. Entities
 (world frame: x, y on the floor, z up, metres):
 
 * static: ``world/map`` (the overhead occupancy grid, RViz colours), ``world/planned_path``,
@@ -24,15 +24,15 @@ from pathlib import Path
 
 import numpy as np
 
-from odg.analysis.episode_video import bev_rgb
-from odg.analysis.video_streams import VideoStreams
+from odg.render.episode_video import bev_rgb
+from odg.render.video_streams import VideoStreams
 
 ENTITIES = ("world/map", "world/planned_path", "world/goal", "world/robot", "world/robot/samples",
             "world/robot/d_hat", "world/robot/d_trav", "world/trajectory", "camera/rgb", "bev/grid",
             "bev/fan", "cmd/v")
 _Z = 0.02  # lines drawn just above the floor
 _EXEC, _SAMPLE = (255, 50, 255), (90, 190, 255)
-_MOVER = (0, 139, 139)  # figures_trajectories.MOVER_COLOR
+_MOVER = (0, 139, 139)  # trajectories.MOVER_COLOR
 
 
 def _xyz(xy: np.ndarray, z: float = _Z) -> np.ndarray:
@@ -101,9 +101,10 @@ def _log_static(rr, rec, record: dict, grid) -> None:
     if polys:
         rec.log("world/post_map_obstacles", rr.LineStrips3D([_xyz(p, 0.05) for p in polys], colors=[(106, 61, 154)],
                                                            radii=0.02), static=True)
-    radius = float(((record.get("config") or {}).get("robot") or {}).get("radius", 0.17))
-    rec.log("world/robot/body", rr.Cylinders3D(lengths=[0.3], radii=[radius], centers=[[0, 0, 0.15]],
-                                               colors=[(255, 217, 47)]), static=True)
+    radius = ((record.get("config") or {}).get("robot") or {}).get("radius")  # conf/robot's, in every episode record
+    if radius is not None:  # a hand-made record without its robot: no body drawn
+        rec.log("world/robot/body", rr.Cylinders3D(lengths=[0.3], radii=[float(radius)], centers=[[0, 0, 0.15]],
+                                                   colors=[(255, 217, 47)]), static=True)
 
 
 def _bev_pixels(streams: VideoStreams):

@@ -9,7 +9,7 @@ waypoint, the trajectory so far, the robot and its samples in the world frame, a
 obstacle (odg/sim/movers.py) where it was at the step, a disc of its radius.
 
 Drawn from a record (``episode.json``), its ``map.npz`` grid and its
-:class:`~odg.analysis.video_streams.VideoStreams`. One :class:`~matplotlib.figure.Figure` with an
+:class:`~odg.render.video_streams.VideoStreams`. One :class:`~matplotlib.figure.Figure` with an
 Agg canvas per video, drawn in full once (axes, ticks, legend, overhead map) and kept as a
 background; a frame restores it, copies the two pictures into their axes' pixels
 (:class:`_Raster`), draws only the moving artists over them and writes the header with OpenCV:
@@ -30,9 +30,9 @@ from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon
 
-from odg.analysis.figures_trajectories import (GOAL_COLOR, MOVER_COLOR, OBSTACLE_COLOR, PLANNED_COLOR,
-                                               REPLANNED_COLOR, method_color)
-from odg.analysis.video_streams import VideoStreams
+from odg.render.trajectories import (GOAL_COLOR, MOVER_COLOR, OBSTACLE_COLOR, PLANNED_COLOR,
+                                     REPLANNED_COLOR, method_color)
+from odg.render.video_streams import VideoStreams
 
 SIZE_PX = (1440, 400)  # width, height: multiples of 16 (H.264 macro blocks), so no resize
 _DPI = 100

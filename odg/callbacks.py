@@ -1,5 +1,9 @@
 """Hydra callbacks: aggregate a finished (or partly finished) sweep into results.csv; one progress
-line for a whole sweep (:class:`SweepProgress`)."""
+line for a whole sweep (:class:`SweepProgress`).
+
+The sweep's glue, above both rooms it joins (as :mod:`odg.factory` is above the stages): a job's
+outcome is judged by its record (:mod:`odg.eval.records`), the sweep is counted and tabulated by
+:mod:`odg.analysis` (``conf/config.yaml`` names these classes under ``hydra.callbacks``)."""
 
 from __future__ import annotations
 
@@ -33,7 +37,7 @@ class SweepProgress(Callback):
     In each job (the launcher's worker process) :meth:`on_job_end` writes the job's outcome into
     its run dir (:data:`odg.analysis.sweep_progress.STATUS_NAME`): ``done`` (a record written),
     ``skipped`` (its complete record was there already: resumed) or ``failed``. In the main
-    process a :class:`odg.eval.sweep_monitor.SweepMonitor` counts them and prints the line to
+    process a :class:`odg.analysis.sweep_monitor.SweepMonitor` counts them and prints the line to
     stderr; the total is the basic sweeper's job count. Picklable without its thread, as the
     joblib and submitit launchers send the callbacks to their workers."""
 
@@ -52,7 +56,7 @@ class SweepProgress(Callback):
         import uuid
 
         from odg.analysis.sweep_progress import jobs_of_config
-        from odg.eval.sweep_monitor import SweepMonitor
+        from odg.analysis.sweep_monitor import SweepMonitor
 
         self._session = uuid.uuid4().hex
         jobs = jobs_of_config(config.hydra)
