@@ -29,6 +29,7 @@ from odg.mapping.overhead import overhead_occupancy  # noqa: E402
 from odg.planning.global_planner import plan_path  # noqa: E402
 from odg.planning.segment import rdp_indices  # noqa: E402
 from odg.selection.traversability import TraversabilitySelector  # noqa: E402
+from odg.sim.world import RobotSpec  # noqa: E402
 
 
 def median_ms(fn, repeats: int) -> float:
@@ -58,7 +59,7 @@ def main(argv: list[str] | None = None) -> None:
     start, goal = (0.8, 0.8), (8.3, 4.4)
     # unknown_is_lethal=False: the start (0.8, 0.8) of the layouts lies 0.05 m from the table's
     # occlusion shadow, which is lethal with the default
-    plan = lambda: plan_path(grid, start, goal, unknown_is_lethal=False)  # noqa: E731
+    plan = lambda: plan_path(grid, start, goal, robot_radius=RobotSpec().radius, unknown_is_lethal=False)  # noqa: E731
     path = plan()
 
     onboard = PinholeIntrinsics.from_hfov(160, 120, 70)
@@ -75,7 +76,7 @@ def main(argv: list[str] | None = None) -> None:
         ("rdp", f"RDP on {len(path.points)}-point path", lambda: rdp_indices(path.points, 0.15), 1.0,
          {"path_points": len(path.points)}),
         ("bev_selection", "BEV + selection 160x120",
-         lambda: sel.select(traversability_bev(odepth, onboard, ocal), d_hat), 5.0, {"frame_px": [160, 120]}),
+         lambda: sel.select(traversability_bev(odepth, onboard, ocal, robot_radius=RobotSpec().radius), d_hat), 5.0, {"frame_px": [160, 120]}),
     ]
     print(f"median over {n} repeats")
     stages = {}

@@ -14,6 +14,7 @@ from odg.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
 from odg.mapping.overhead import overhead_occupancy
 
 RES = 0.05
+R = 0.17  # the robot radius (conf/robot/turtlebot4.yaml)
 OVERHEAD = PinholeIntrinsics.from_hfov(640, 480, 90)
 ONBOARD = PinholeIntrinsics.from_hfov(160, 120, 70)
 
@@ -162,7 +163,7 @@ def test_overhead_all_invalid_raises_depth_error():
 def _bev(boxes, **kw):
     cal = forward_calibration((0.1, 0.0, 0.25))
     depth = render_depth(ONBOARD, cal, boxes)
-    return depth, cal, traversability_bev(depth, ONBOARD, cal, **kw)
+    return depth, cal, traversability_bev(depth, ONBOARD, cal, **{"robot_radius": R, **kw})
 
 
 def test_bev_geometry_and_states():
@@ -188,10 +189,10 @@ def test_bev_ignores_invalid_and_all_invalid_is_unknown():
     noisy[::3, ::2] = np.nan
     noisy[1::7] = np.inf
     noisy[2::11] = 0.0
-    b = traversability_bev(noisy, ONBOARD, cal)
+    b = traversability_bev(noisy, ONBOARD, cal, robot_radius=R)
     assert (b.states == OBSTACLE).sum() > 0.9 * (ref.states == OBSTACLE).sum()
     assert int(b.lookup(np.array([1.05, 0.0]))) == BFREE
-    empty = traversability_bev(np.full_like(depth, np.nan), ONBOARD, cal)
+    empty = traversability_bev(np.full_like(depth, np.nan), ONBOARD, cal, robot_radius=R)
     assert (empty.states == BUNKNOWN).all()
 
 

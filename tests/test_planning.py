@@ -62,7 +62,7 @@ def clearance(points, obstacles) -> float:
 def test_empty_room_straight_line():
     g = room_grid()
     start, goal = (1.0, 1.0), (8.0, 4.2)
-    p = plan_path(g, start, goal)
+    p = plan_path(g, start, goal, robot_radius=R)
     assert isinstance(p, PlannedPath)
     np.testing.assert_array_equal(p.points[0], start)
     np.testing.assert_array_equal(p.points[-1], goal)
@@ -77,7 +77,7 @@ def test_empty_room_straight_line():
 def test_wall_with_gap_straight_through():
     wall = [(4.5, 0.0, 4.7, 2.2), (4.5, 3.2, 4.7, 5.2)]  # 1 m gap y in [2.2, 3.2]
     g = room_grid(wall)
-    p = plan_path(g, (1.0, 1.1), (8.0, 4.3))  # the straight line crosses the gap at y ~ 2.7
+    p = plan_path(g, (1.0, 1.1), (8.0, 4.3), robot_radius=R)  # the straight line crosses the gap at y ~ 2.7
     exact = float(np.hypot(7.0, 3.2))
     assert abs(p.length_m - exact) <= 0.03 * exact
     assert clearance(p.points, cell_polygons(g)) >= R
@@ -87,7 +87,7 @@ def test_wall_with_gap_detour_near_optimal_and_collision_free():
     wall = [(4.5, 0.0, 4.7, 3.6), (4.5, 4.6, 4.7, 5.2)]  # gap y in [3.6, 4.6]
     g = room_grid(wall)
     start, goal = (1.0, 1.0), (8.0, 1.0)
-    p = plan_path(g, start, goal, inflation_radius=0.45)
+    p = plan_path(g, start, goal, inflation_radius=0.45, robot_radius=R)
     assert clearance(p.points, cell_polygons(g)) >= R
     # (the wall pieces extended beyond the room stand for the perimeter walls)
     wall_poly = unary_union([box(4.5, -20, 4.7, 3.6), box(4.5, 4.6, 4.7, 20)])
@@ -99,7 +99,7 @@ def test_wall_with_gap_detour_near_optimal_and_collision_free():
     exact = visibility_shortest(start, goal, wall_poly.buffer(0.45, quad_segs=8))
     assert abs(p.length_m - exact) <= 0.03 * exact
     # with a small inflation radius it approaches the R-disk optimum
-    q = plan_path(g, start, goal, inflation_radius=0.2)
+    q = plan_path(g, start, goal, inflation_radius=0.2, robot_radius=R)
     assert q.length_m <= 1.03 * visibility_shortest(start, goal, wall_poly.buffer(R, quad_segs=8))
     assert clearance(q.points, cell_polygons(g)) >= R
 
@@ -107,41 +107,41 @@ def test_wall_with_gap_detour_near_optimal_and_collision_free():
 def test_path_keeps_clearance_among_furniture():
     furniture = [(1.3, 1.05, 2.7, 1.75), (1.8, 1.9, 2.25, 2.35), (5.0, 3.0, 5.6, 4.2), (6.5, 0.8, 7.5, 1.6)]
     g = room_grid(furniture)
-    p = plan_path(g, (0.8, 0.8), (8.3, 4.4))
+    p = plan_path(g, (0.8, 0.8), (8.3, 4.4), robot_radius=R)
     assert clearance(p.points, cell_polygons(g)) >= R
 
 
 def test_errors_name_the_coordinates():
     g = room_grid([(4.0, 1.5, 5.0, 2.5)], unknown=[(7.0, 4.0, 7.5, 4.5)])
     with pytest.raises(PlanningError, match=r"start \(4\.50, 2\.00\).*obstacle.*0\.00 m < robot_radius"):
-        plan_path(g, (4.5, 2.0), (8.0, 1.0))
+        plan_path(g, (4.5, 2.0), (8.0, 1.0), robot_radius=R)
     with pytest.raises(PlanningError, match=r"goal \(4\.50, 2\.60\).*nearest obstacle.*0\.\d\d m"):
-        plan_path(g, (1.0, 1.0), (4.5, 2.6))  # 0.1 m from the box: inside the robot margin
+        plan_path(g, (1.0, 1.0), (4.5, 2.6), robot_radius=R)  # 0.1 m from the box: inside the robot margin
     with pytest.raises(PlanningError, match=r"goal \(9\.50, 1\.00\) is outside the map"):
-        plan_path(g, (1.0, 1.0), (9.5, 1.0))
+        plan_path(g, (1.0, 1.0), (9.5, 1.0), robot_radius=R)
     with pytest.raises(PlanningError, match=r"start \(-1\.00, 1\.00\) is outside"):
-        plan_path(g, (-1.0, 1.0), (8.0, 1.0))
+        plan_path(g, (-1.0, 1.0), (8.0, 1.0), robot_radius=R)
     with pytest.raises(PlanningError, match="unknown"):
-        plan_path(g, (1.0, 1.0), (7.25, 4.25))
+        plan_path(g, (1.0, 1.0), (7.25, 4.25), robot_radius=R)
     walled = room_grid([(4.5, 0.0, 4.7, 5.2)])
     with pytest.raises(PlanningError, match=r"goal \(8\.00, 1\.00\) is unreachable from start \(1\.00, 1\.00\)"):
-        plan_path(walled, (1.0, 1.0), (8.0, 1.0))
+        plan_path(walled, (1.0, 1.0), (8.0, 1.0), robot_radius=R)
     narrow = room_grid([(4.5, 0.0, 4.7, 2.5), (4.5, 2.75, 4.7, 5.2)])  # 0.25 m gap < 2 R
     with pytest.raises(PlanningError, match="unreachable"):
-        plan_path(narrow, (1.0, 1.0), (8.0, 1.0))
+        plan_path(narrow, (1.0, 1.0), (8.0, 1.0), robot_radius=R)
 
 
 def test_unknown_lethal_switch_and_start_clearing():
     band = [(4.5, 0.0, 4.7, 5.2)]
     g = room_grid(unknown=band)
     with pytest.raises(PlanningError, match="unreachable"):
-        plan_path(g, (1.0, 1.0), (8.0, 1.0))
-    p = plan_path(g, (1.0, 1.0), (8.0, 1.0), unknown_is_lethal=False)
+        plan_path(g, (1.0, 1.0), (8.0, 1.0), robot_radius=R)
+    p = plan_path(g, (1.0, 1.0), (8.0, 1.0), unknown_is_lethal=False, robot_radius=R)
     assert abs(p.length_m - 7.0) < 0.05
     robot_blob = room_grid([(0.85, 0.85, 1.15, 1.15)])  # the robot itself seen by the overhead camera
     with pytest.raises(PlanningError, match="start"):
-        plan_path(robot_blob, (1.0, 1.0), (8.0, 1.0))
-    p = plan_path(robot_blob, (1.0, 1.0), (8.0, 1.0), clear_start_radius=0.3)
+        plan_path(robot_blob, (1.0, 1.0), (8.0, 1.0), robot_radius=R)
+    p = plan_path(robot_blob, (1.0, 1.0), (8.0, 1.0), clear_start_radius=0.3, robot_radius=R)
     np.testing.assert_array_equal(p.points[0], (1.0, 1.0))
 
 
@@ -201,7 +201,7 @@ def test_rdp_on_l_shaped_dense_path_and_headings():
 
 def test_planned_path_segments_into_few_breakpoints():
     g = room_grid([(4.5, 0.0, 4.7, 3.6), (4.5, 4.6, 4.7, 5.2)])
-    p = plan_path(g, (1.0, 1.0), (8.0, 1.0))
+    p = plan_path(g, (1.0, 1.0), (8.0, 1.0), robot_radius=R)
     seg = segment_path(p.points)
     assert 3 <= len(seg.breakpoints) <= 6
     assert seg.headings[0] > 0.3 and seg.headings[-1] < -0.3

@@ -63,7 +63,7 @@ def test_three_path_kinds_on_the_episode_map(envs):
     eps = PathRules().epsilon
     for seed, env in envs.items():
         grid = overhead_map(env.layout)  # what an episode plans on
-        counts = [segment_path(plan_path(grid, p.start[:2], p.goal).points, eps).num_segments
+        counts = [segment_path(plan_path(grid, p.start[:2], p.goal, robot_radius=ROBOT_RADIUS).points, eps).num_segments
                   for p in env.layout.paths]
         assert counts[0] == 1 and counts[1] == 2 and counts[2] >= 3, (seed, counts)
         assert counts == [p.num_segments for p in env.paths]

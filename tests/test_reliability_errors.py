@@ -453,7 +453,7 @@ def test_all_invalid_frames():
         overhead_occupancy(dead, oi, oc, bounds=BOUNDS)
     msg = str(ei.value)
     assert "\n" not in msg and "no valid pixel" in msg and "overhead camera" in msg
-    empty = traversability_bev(np.full_like(on, np.nan), ni, nc)  # onboard: all UNKNOWN, no error
+    empty = traversability_bev(np.full_like(on, np.nan), ni, nc, robot_radius=0.17)  # onboard: all UNKNOWN, no error
     assert (empty.states == UNKNOWN).all()
 
 

@@ -9,6 +9,7 @@ from odg.selection.passthrough import PassThroughSelector
 from odg.selection.traversability import Selection, TraversabilitySelector
 
 RES = 0.05
+R = 0.17  # the robot radius (conf/robot/turtlebot4.yaml)
 ORIGIN = (-0.5, -3.0)
 
 
@@ -113,7 +114,7 @@ def test_selector_on_rendered_onboard_depth_avoids_box():
     intr = PinholeIntrinsics.from_hfov(160, 120, 70)
     cal = forward_calibration((0.1, 0.0, 0.25))
     depth = render_depth(intr, cal, [(0.9, -0.35, 1.2, 0.25, 0.5)])
-    b = traversability_bev(depth, intr, cal)
+    b = traversability_bev(depth, intr, cal, robot_radius=R)
     s = TraversabilitySelector().select(b, [1.0, 0.0])
     assert s.phi_deg != 0.0 and not s.fallback and ray_clear(b, s.direction)
     assert s.phi_deg > 0  # the box extends further to the right: the left detour is shorter

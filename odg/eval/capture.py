@@ -43,10 +43,11 @@ class StepObservation:
 class StreamCapture:
     """Observer that keeps per-step copies for :class:`VideoStreams`.
 
-    ``bev`` and ``robot_radius``: how to make a BEV for the picture when the method itself makes
-    none (NoMaD without a selector), so every video has the same panels."""
+    ``bev`` and ``robot_radius`` (the episode's robot, conf/robot): how to make a BEV for the
+    picture when the method itself makes none (NoMaD without a selector), so every video has the
+    same panels."""
 
-    def __init__(self, bev: Callable | None = None, robot_radius: float = 0.17, rate_hz: float = 4.0):
+    def __init__(self, bev: Callable | None = None, *, robot_radius: float, rate_hz: float = 4.0):
         self._bev_fn, self._radius, self._rate = bev, float(robot_radius), float(rate_hz)
         self._rows: dict[str, list] = {k: [] for k in (
             "rgb", "bev", "positions_m", "sample", "waypoint", "d_hat", "direction", "fan_headings",

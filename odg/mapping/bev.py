@@ -81,7 +81,8 @@ def traversability_bev(
     z_max: float = 2.0,
     resolution: float = 0.05,
     extent: tuple[float, float, float] = (3.0, 3.0, 0.5),
-    robot_radius: float = 0.17,
+    *,
+    robot_radius: float,
     margin: float = 0.05,
     d_min: float = D_MIN,
     d_max: float = D_MAX,
@@ -92,7 +93,8 @@ def traversability_bev(
     ``[-back, forward]`` and y in ``[-half_width, half_width]``. ``calib`` is the onboard camera's
     calibration in the body frame (``origin_xy`` = camera centre in body coordinates). Invalid
     pixels are ignored; a frame without any valid pixel yields an all-UNKNOWN grid. The depth
-    gate ``(d_min, d_max)`` is §3.1's (0.3, 8) m.
+    gate ``(d_min, d_max)`` is §3.1's (0.3, 8) m. ``robot_radius`` is the robot's (``conf/robot``):
+    no body is assumed.
     """
     forward, half_width, back = (float(e) for e in extent)
     cols = int(round((forward + back) / resolution))

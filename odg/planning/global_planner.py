@@ -60,13 +60,14 @@ class Costmap:
 
 def inflated_costmap(
     grid: OccupancyGrid,
-    robot_radius: float = 0.17,
+    robot_radius: float,
     inflation_radius: float = 0.45,
     cost_scaling: float = 3.0,
     inflation_weight: float = 4.0,
     unknown_is_lethal: bool = True,
 ) -> Costmap:
-    """Nav2-like inflated cost raster of ``grid`` (formula in the module docstring)."""
+    """Nav2-like inflated cost raster of ``grid`` (formula in the module docstring); ``robot_radius``
+    is the robot's (``conf/robot``): no body is assumed."""
     source = grid.grid == OCCUPIED
     if unknown_is_lethal:
         source = np.pad(source | (grid.grid == UNKNOWN), 1, constant_values=True)
@@ -196,7 +197,7 @@ def plan_path(
     grid: OccupancyGrid,
     start_xy,
     goal_xy,
-    robot_radius: float = 0.17,
+    robot_radius: float,
     inflation_radius: float = 0.45,
     cost_scaling: float = 3.0,
     inflation_weight: float = 4.0,

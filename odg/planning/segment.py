@@ -11,8 +11,8 @@ defined for a closed chord ``p_0 = p_N``. A vertex is kept when its distance exc
 
 Default ``epsilon = 0.15`` m (3 cells at 0.05 m): well above the residual grid jitter of the
 string-pulled planner path (< 1 cell), so straight runs give one segment, and below the robot
-radius (0.17 m), so the simplified polyline never strays from the planned path by more than the
-clearance the planner keeps.
+radius (the TurtleBot 4's 0.17 m in ``conf/robot``; a larger robot only widens the margin), so the
+simplified polyline never strays from the planned path by more than the clearance the planner keeps.
 """
 
 from __future__ import annotations
