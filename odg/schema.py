@@ -182,6 +182,7 @@ RULES: list[tuple[str, str, str]] = [
     ("episode.budget_offset_s", "float >= 0", "s"),
     ("episode.waypoint_index", "int in [0, 7]", ""),  # NoMaD predicts 8 waypoints
     ("episode.odometry_noise.*", "float >= 0", ""),  # standard deviations
+    ("episode.end_on_collision", "bool", ""),  # episode=barn: the first contact onset ends the run
     # ---------------------------------------------------------------- logger
     ("logger.wandb", "bool", ""),
     ("logger.rerun", "bool", ""),

@@ -101,6 +101,8 @@ def records_to_frame(records: list[dict], with_env_seed: bool = False) -> pd.Dat
                                  for r in records]
         df["min_moving_clearance_m"] = [math.nan if r.get("min_moving_clearance_m") is None
                                         else float(r["min_moving_clearance_m"]) for r in records]
+    if any("barn_score" in r for r in records):  # BARN courses (odg/eval/report.py::barn_fields); NaN elsewhere
+        df["barn_score"] = [math.nan if r.get("barn_score") is None else float(r["barn_score"]) for r in records]
     if with_env_seed:
         df["env_seed"] = pd.array([env_seed_of(r) for r in records], dtype="Int64")
         df["condition"] = [condition_of(r) for r in records]

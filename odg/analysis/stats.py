@@ -45,6 +45,8 @@ RNG_SEED = 0
 LEVEL = 0.95
 #: (label, source column) of the metrics with CIs; decimals and direction as odg.analysis.tables
 METRICS: tuple[tuple[str, str], ...] = (("SR", "success"), ("Clo.", "closeness_m"), ("CR", "collided"), ("SPL", "spl"))
+#: beside :data:`METRICS` where a frame's records carry it (BARN courses, odg/eval/report.py::barn_fields)
+SCORE_METRIC: tuple[str, str] = ("Score", "barn_score")
 #: columns that identify one episode across methods (``env_seed`` only when present)
 MATCH_KEYS: tuple[str, ...] = ("env", "env_seed", "path", "seed", "condition")
 REFERENCE = "odg_full"
@@ -192,8 +194,18 @@ def method_estimates(df: pd.DataFrame, **kw) -> dict[str, dict[str, Estimate]]:
     out = {}
     for m in ordered_methods(df["method"].unique()):
         rows = df["method"] == m
-        out[m] = {label: cluster_bootstrap(df.loc[rows, src], cl[rows].to_numpy(), **kw) for label, src in METRICS}
+        out[m] = {label: cluster_bootstrap(df.loc[rows, src], cl[rows].to_numpy(), **kw)
+                  for label, src in metrics_of(df)}
     return out
+
+
+def metrics_of(df: pd.DataFrame) -> tuple[tuple[str, str], ...]:
+    """:data:`METRICS`, plus :data:`SCORE_METRIC` where ``df`` holds a BARN score (old records and
+    other envs have none: their tables are unchanged)."""
+    col = SCORE_METRIC[1]
+    if col in df.columns and pd.to_numeric(df[col], errors="coerce").notna().any():
+        return METRICS + (SCORE_METRIC,)
+    return METRICS
 
 
 def _match_keys(df: pd.DataFrame) -> list[str]:
@@ -244,7 +256,7 @@ def paired_test(pf: pd.DataFrame) -> P.TestResult:
 def paired_comparison(df: pd.DataFrame, other: str, metric: str, reference: str = REFERENCE, **kw) -> PairedComparison:
     """``reference`` vs ``other`` on metric label ``metric`` (one of :data:`METRICS`); ``kw`` go
     to :func:`cluster_bootstrap`."""
-    pf = paired_frame(df, reference, other, dict(METRICS)[metric])
+    pf = paired_frame(df, reference, other, dict(METRICS + (SCORE_METRIC,))[metric])
     d = (pf["ref"] - pf["other"]).to_numpy()
     t = paired_test(pf)
     return PairedComparison(reference, other, metric, cluster_bootstrap(d, pf["cluster"].to_numpy(), **kw),
@@ -260,7 +272,7 @@ def paired_comparisons(df: pd.DataFrame, reference: str = REFERENCE, **kw) -> li
     if reference not in set(df["method"]):
         return []
     res = [paired_comparison(df, m, label, reference, **kw)
-           for m in ordered_methods(df["method"].unique()) if m != reference for label, _ in METRICS]
+           for m in ordered_methods(df["method"].unique()) if m != reference for label, _ in metrics_of(df)]
     adj = P.holm([c.p_value for c in res])
     return [dataclasses.replace(c, p_holm=float(a)) for c, a in zip(res, adj)]
 

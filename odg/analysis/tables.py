@@ -28,8 +28,11 @@ MOVING_METRICS: tuple[tuple[str, str, int, bool], ...] = (
     ("MCR", "moving_collided", 2, False),
     ("MClr.", "min_moving_clearance_m", 2, True),
 )
+#: after SPL in an env whose records carry the BARN benchmark's score (odg/eval/report.py::barn_fields)
+SCORE_METRICS: tuple[tuple[str, str, int, bool], ...] = (("Score", "barn_score", 3, True),)
 ENV_TITLE = {"noobs": "Env-NoObs", "randobs": "Env-RandObs", "procgen": "Env-ProcGen",
-             "randobs_dynamic": "Env-RandObs-Dynamic"}
+             "randobs_dynamic": "Env-RandObs-Dynamic", "barn": "BARN",
+             "barn_unmapped": "BARN, clutter after mapping"}
 ENV_LABEL_PREFIX = "tab:env_"
 PAPER_CLOSENESS_RATIO = "~7x"
 
@@ -51,11 +54,16 @@ def env_title(env: str) -> str:
 
 
 def metrics_for(df: pd.DataFrame, env: str) -> tuple[tuple[str, str, int, bool], ...]:
-    """:data:`METRICS`, with :data:`MOVING_METRICS` after CR where ``env`` has moving obstacles."""
-    if "moving_collided" not in df.columns or not df.loc[df["env"] == env, "moving_collided"].notna().any():
-        return METRICS
-    i = [m[0] for m in METRICS].index("CR") + 1
-    return METRICS[:i] + MOVING_METRICS + METRICS[i:]
+    """:data:`METRICS`, with :data:`MOVING_METRICS` after CR where ``env`` has moving obstacles
+    and :data:`SCORE_METRICS` last where its records carry a BARN score."""
+    out = METRICS
+    if "moving_collided" in df.columns and df.loc[df["env"] == env, "moving_collided"].notna().any():
+        i = [m[0] for m in METRICS].index("CR") + 1
+        out = METRICS[:i] + MOVING_METRICS + METRICS[i:]
+    if "barn_score" in df.columns and pd.to_numeric(df.loc[df["env"] == env, "barn_score"],
+                                                    errors="coerce").notna().any():
+        out = out + SCORE_METRICS
+    return out
 
 
 def aggregate(df: pd.DataFrame, env: str) -> pd.DataFrame:
@@ -115,10 +123,11 @@ def table_markdown(df: pd.DataFrame, env: str) -> str:
     paths = list(agg.columns.get_level_values("path").unique())
     cells = _cells(agg, metrics)
     head = ["Method"] + [f"P{p} {m[0]}" for p in paths for m in metrics]
-    moving = ", MCR ↓, MClr. [m] ↑" if metrics != METRICS else ""
+    moving = ", MCR ↓, MClr. [m] ↑" if MOVING_METRICS[0] in metrics else ""
+    score = ", Score ↑ (BARN's)" if SCORE_METRICS[0] in metrics else ""
     lines = [
         f"**{env_title(env)}** — mean over n = {_n_text(df, env, False)} runs per path "
-        f"(SR ↑, Clo. [m] ↓, CR ↓{moving}, SPL ↑; best per path–metric in bold)",
+        f"(SR ↑, Clo. [m] ↓, CR ↓{moving}, SPL ↑{score}; best per path–metric in bold)",
         "",
         "| " + " | ".join(head) + " |",
         "|" + "|".join([":---"] + ["---:"] * (len(head) - 1)) + "|",
@@ -148,11 +157,16 @@ def table_caption_latex(df: pd.DataFrame, env: str) -> str:
     else:
         head = (rf"Performance in \emph{{{latex_escape(env)}}} for the "
                 rf"{_NUMBER_WORDS.get(npaths, str(npaths))} start--goal pairs, each averaged over $n={n}$ runs.")
-    if metrics_for(df, env) != METRICS:
-        return head + _LATEX_CAPTION_TAIL.replace(
+    tail = _LATEX_CAPTION_TAIL
+    if MOVING_METRICS[0] in metrics_for(df, env):
+        tail = tail.replace(
             r"SPL $\uparrow$.", r"MCR: share of runs touching a moving obstacle $\downarrow$; MClr.: closest "
             r"approach to one in metres $\uparrow$; SPL $\uparrow$.")
-    return head + _LATEX_CAPTION_TAIL
+    if SCORE_METRICS[0] in metrics_for(df, env):
+        tail = tail.replace(r"SPL $\uparrow$.", r"SPL $\uparrow$; Score: the BARN benchmark's score, success "
+                            r"$\times\, t_\mathrm{opt} / \mathrm{clip}(t, 2t_\mathrm{opt}, 8t_\mathrm{opt})$ with "
+                            r"$t_\mathrm{opt}$ from the robot's own top speed (at most 0.5) $\uparrow$.")
+    return head + tail
 
 
 def table_latex(df: pd.DataFrame, env: str) -> str:

@@ -19,13 +19,19 @@ from odg.analysis import pvalues as PV
 from odg.analysis import stats as S
 from odg.labels import METHOD_LATEX, METHOD_TEXT, ordered_envs
 from odg.analysis.tables import METRICS as PAPER_METRICS
+from odg.analysis.tables import SCORE_METRICS
 from odg.analysis.tables import env_title, latex_escape
 
-DECIMALS = {label: dec for label, _, dec, _ in PAPER_METRICS}
-HIGHER_IS_BETTER = {label: hi for label, _, _, hi in PAPER_METRICS}
+DECIMALS = {label: dec for label, _, dec, _ in PAPER_METRICS + SCORE_METRICS}
+HIGHER_IS_BETTER = {label: hi for label, _, _, hi in PAPER_METRICS + SCORE_METRICS}
 ARROWS = {True: "↑", False: "↓"}
 _TEX_ARROWS = {True: r"$\uparrow$", False: r"$\downarrow$"}
 LABELS = [m[0] for m in S.METRICS]
+
+
+def labels_of(sub: pd.DataFrame) -> list[str]:
+    """:data:`LABELS`, plus the BARN score where ``sub`` holds one (:func:`odg.analysis.stats.metrics_of`)."""
+    return [m[0] for m in S.metrics_of(sub)]
 
 
 def scopes(df: pd.DataFrame) -> dict[str, pd.DataFrame]:
@@ -101,8 +107,8 @@ _PAIRED_NOTE = (
     "metrics of the same table. Better for ODG-NoMaD (full): Δ > 0 for SR and SPL, Δ < 0 for Clo. and CR")
 
 
-def _heads(arrows) -> list[str]:
-    return [f"{lab} {arrows[HIGHER_IS_BETTER[lab]]}" for lab in LABELS]
+def _heads(arrows, labels=None) -> list[str]:
+    return [f"{lab} {arrows[HIGHER_IS_BETTER[lab]]}" for lab in (LABELS if labels is None else labels)]
 
 
 def _row_counts(e: dict[str, S.Estimate]) -> tuple[int, int]:
@@ -113,14 +119,14 @@ def ci_markdown(df: pd.DataFrame) -> str:
     """Per-method ``mean [lo, hi]`` tables of every scope, as Markdown (ends with a newline)."""
     lines = [f"Per-method {_CI_NOTE}.", ""]
     for scope, sub in scopes(df).items():
-        est = S.method_estimates(sub)
+        est, labels = S.method_estimates(sub), labels_of(sub)
         lines += [f"**{scope_title(scope, sub)}**", "", f"CIs: {ci_over(sub)}.", "",
-                  "| Method | n | clusters | " + " | ".join(_heads(ARROWS)) + " |",
-                  "|:---|---:|---:|" + "|".join(["---:"] * len(LABELS)) + "|"]
+                  "| Method | n | clusters | " + " | ".join(_heads(ARROWS, labels)) + " |",
+                  "|:---|---:|---:|" + "|".join(["---:"] * len(labels)) + "|"]
         for method, e in est.items():
             n, g = _row_counts(e)
             row = [METHOD_TEXT.get(method, method), str(n), str(g)]
-            row += [fmt_estimate(e[lab], DECIMALS[lab]) for lab in LABELS]
+            row += [fmt_estimate(e[lab], DECIMALS[lab]) for lab in labels]
             lines.append("| " + " | ".join(row) + " |")
         lines.append("")
     return "\n".join(lines)
@@ -130,17 +136,17 @@ def ci_latex(df: pd.DataFrame) -> str:
     """The tables of :func:`ci_markdown` as booktabs ``table`` environments (label ``tab:ci_<scope>``)."""
     out = []
     for scope, sub in scopes(df).items():
-        est = S.method_estimates(sub)
-        head = " & ".join(["Method", "$n$", "clusters"] + _heads(_TEX_ARROWS))
+        est, labels = S.method_estimates(sub), labels_of(sub)
+        head = " & ".join(["Method", "$n$", "clusters"] + _heads(_TEX_ARROWS, labels))
         lines = [r"\begin{table*}[t]", r"\centering",
                  r"\caption{" + latex_escape(scope_title(scope, sub)) + ": mean and "
                  + tex(ci_over(sub)) + r" (10{,}000 resamples of whole "
                  r"clusters: a generated layout, or an (env, path) scene of a fixed env).}",
                  r"\label{tab:ci_" + scope + "}", r"\small",
-                 r"\begin{tabular}{l r r " + " ".join("c" * len(LABELS)) + "}", r"\toprule", head + r" \\", r"\midrule"]
+                 r"\begin{tabular}{l r r " + " ".join("c" * len(labels)) + "}", r"\toprule", head + r" \\", r"\midrule"]
         for method, e in est.items():
             n, g = _row_counts(e)
-            cells = [fmt_estimate(e[lab], DECIMALS[lab]) if e[lab].n else "--" for lab in LABELS]
+            cells = [fmt_estimate(e[lab], DECIMALS[lab]) if e[lab].n else "--" for lab in labels]
             lines.append(" & ".join([METHOD_LATEX.get(method, latex_escape(method)), str(n), str(g)] + cells) + r" \\")
         lines += [r"\bottomrule", r"\end{tabular}", r"\end{table*}", ""]
         out.append("\n".join(lines))
@@ -160,7 +166,7 @@ def paired_over(sub: pd.DataFrame, res: dict, reference: str = S.REFERENCE) -> s
     m = sum(not math.isnan(c.p_value) for by in res.values() for c in by.values())
     k = len(res)
     return (f"Δ CIs over the {S.describe_clusters(S.cluster_labels(sub)[ref])} of the matched pairs; Holm over "
-            f"the {m} tests of this table ({k} comparison{'s' if k != 1 else ''} × {len(LABELS)} metrics)")
+            f"the {m} tests of this table ({k} comparison{'s' if k != 1 else ''} × {len(labels_of(sub))} metrics)")
 
 
 def _ref_name(reference: str) -> str:
@@ -180,7 +186,7 @@ def paired_markdown(df: pd.DataFrame, reference: str = S.REFERENCE) -> str:
                   f"| {_ref_name(reference)} vs | metric | pairs | clusters | Δ [95 % CI] | p | p (Holm) | test |",
                   "|:---|:---|---:|---:|---:|---:|---:|:---|"]
         for other, by in res.items():
-            for lab in LABELS:
+            for lab in labels_of(sub):
                 c = by[lab]
                 lines.append("| " + " | ".join([
                     METHOD_TEXT.get(other, other), f"{lab} {ARROWS[HIGHER_IS_BETTER[lab]]}", str(c.n),
@@ -220,7 +226,7 @@ def paired_latex(df: pd.DataFrame, reference: str = S.REFERENCE) -> str:
         for i, (other, by) in enumerate(res.items()):
             if i:
                 lines.append(r"\addlinespace")
-            for j, lab in enumerate(LABELS):
+            for j, lab in enumerate(labels_of(sub)):
                 c = by[lab]
                 row = METHOD_LATEX.get(other, latex_escape(other)) if j == 0 else ""
                 lines.append(" & ".join([

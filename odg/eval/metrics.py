@@ -84,3 +84,31 @@ def aggregate(episodes: list[EpisodeMetrics]) -> dict:
         finite = vals[~np.isnan(vals)]
         out[f.name] = float(finite.mean()) if finite.size else float("nan")
     return out
+
+
+# ---------------------------------------------------------------------------------------------
+# The BARN benchmark's score (Daffan/the-barn-challenge run.py; odg/sim/gazebo_world.py)
+
+BARN_LEAVE_START_M = 0.1  # the benchmark's clock starts when the robot is this far from the start
+
+
+def barn_score(success: bool, time_s: float, t_opt_s: float) -> float:
+    """BARN's score of one run: ``success * t_opt / clip(t, 2 t_opt, 8 t_opt)``, so 0.5 at best
+    (a run at least twice as slow as the reference path at top speed) and 1/16 for a success at
+    8 t_opt or later; 0 without success. ``t_opt = l / v_max``: the benchmark uses its reference
+    path length and 2 m/s, its Jackal's top speed; the project uses the robot that ran."""
+    if not t_opt_s > 0 or not math.isfinite(t_opt_s):
+        raise ValueError(f"t_opt must be a finite number > 0, got {t_opt_s!r}")
+    if not success:
+        return 0.0
+    return float(t_opt_s / float(np.clip(time_s, 2.0 * t_opt_s, 8.0 * t_opt_s)))
+
+
+def barn_clock_s(trajectory_xy, dt: float, leave_m: float = BARN_LEAVE_START_M) -> float:
+    """The benchmark's run time of a trajectory sampled every ``dt`` s from its start (row 0): from
+    the first sample at least ``leave_m`` from the start to the last sample (the whole duration if
+    the robot never left the start)."""
+    traj = np.asarray(trajectory_xy, dtype=np.float64).reshape(-1, 2)
+    far = np.flatnonzero(np.hypot(*(traj - traj[0]).T) >= leave_m)
+    first = int(far[0]) if far.size else 0
+    return float((len(traj) - 1 - first) * dt)

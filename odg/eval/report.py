@@ -51,6 +51,43 @@ def moving_fields(result: EpisodeResult) -> dict:
             "moving_obstacles": list(result.moving)}
 
 
+#: the benchmark's rules (conf/episode/barn.yaml) under which a BARN course's record is scored
+BARN_RULES = {"end_on_collision": True, "success_radius": 1.0, "time_budget_s": 100.0}
+
+
+def barn_fields(cfg: DictConfig, scene: Scene, result: EpisodeResult) -> dict:
+    """Only on a BARN course (``layout.benchmark``, odg/sim/gazebo_world.py): ``barn_score``
+    (:func:`~odg.eval.metrics.barn_score`: success without collision, the benchmark's clock, t_opt =
+    l / max_v of the robot that ran; None unless the episode ran under the benchmark's rules,
+    :data:`BARN_RULES`) and ``barn``: l and where it came from (the benchmark's reference path, or
+    the true shortest path for a world file without one), the speed, t_opt, t and the rules."""
+    bench = scene.layout.benchmark
+    if bench is None or bench.name != "barn":
+        return {}
+    from odg.eval.metrics import barn_clock_s, barn_score, path_length
+
+    if bench.reference_path is not None:
+        ell, source = path_length(bench.reference_path), "benchmark reference path"
+    else:
+        ell, source = float(scene.shortest_path_m), "true shortest path (the world file has no reference path)"
+    v = float(scene.world.robot_spec.max_v)
+    t_opt = ell / v
+    dt = result.sim_time_s / max(1, result.steps)
+    t = barn_clock_s(result.trajectory[:, :2], dt)
+    ep = cfg.get("episode") or {}
+    rules = {"end_on_collision": bool(ep.get("end_on_collision", False)),
+             "success_radius": float(ep.get("success_radius", 0.5)), "time_budget_s": float(result.time_budget_s)}
+    ok = rules == BARN_RULES
+    success = bool(result.metrics.success and not result.metrics.collided)
+    return {
+        "barn_score": barn_score(success, t, t_opt) if ok else None,
+        "barn": {"path_length_m": round(ell, 4), "path_length_source": source, "v_max_mps": v,
+                 "benchmark_v_max_mps": bench.v_ref, "t_opt_s": round(t_opt, 4), "time_s": round(t, 4),
+                 "success": success, "rules": rules, "benchmark_rules": ok,
+                 "score_benchmark_speed": (barn_score(success, t, ell / bench.v_ref) if ok and bench.v_ref else None)},
+    }
+
+
 def build_record(cfg: DictConfig, config_hash: str, scene: Scene, result: EpisodeResult, wall_total_s: float) -> dict:
     m = result.metrics.to_dict()
     return {
@@ -59,6 +96,7 @@ def build_record(cfg: DictConfig, config_hash: str, scene: Scene, result: Episod
         "path": int(cfg.path),
         "seed": int(cfg.seed),
         **{k: m[k] for k in SCALARS},
+        **barn_fields(cfg, scene, result),
         "steps": int(result.steps),
         "sim_time_s": float(result.sim_time_s),
         "wall_time_s": float(result.wall_time_s),

@@ -124,6 +124,19 @@ class PathSpec:
 
 
 @dataclass(frozen=True)
+class BenchmarkCourse:
+    """A benchmark's own reference for a layout imported from it (``odg/sim/gazebo_world.py``:
+    BARN): its ``reference_path`` for path 1 (room frame, start and goal included; None: the
+    benchmark gives none, and scores use the true shortest path), the speed ``v_ref`` its own
+    t_opt assumes (BARN: 2 m/s, its Jackal's top speed) and the ``offset`` room = source + offset."""
+
+    name: str
+    reference_path: tuple[tuple[float, float], ...] | None = None
+    v_ref: float | None = None
+    offset: tuple[float, float] = (0.0, 0.0)
+
+
+@dataclass(frozen=True)
 class Layout:
     name: str
     room: Room
@@ -133,6 +146,7 @@ class Layout:
     overhead_cameras: tuple[OverheadCameraSpec, ...] = (OverheadCameraSpec(),)
     source: str = "<layout>"
     dynamic_obstacles: DynamicObstacles = field(default_factory=DynamicObstacles)
+    benchmark: BenchmarkCourse | None = None  # None: a project layout (no benchmark score)
 
     def path(self, index: int) -> PathSpec:
         """1-based path index as on the command line (``path=1``)."""

@@ -156,6 +156,7 @@ class World:
         self.static_bodies: list[int] = []
         self.movable_bodies: list[int] = []
         self.post_map_groups: list[list[int]] = []  # body ids of each post-map obstacle, in order
+        self._post_map_group_of: dict[int, int] = {}  # body id -> its index in post_map_groups
         self.bodies: dict[int, BodyInfo] = {}  # every body the robot can touch: name and kind
         self.robot_id: int | None = None
         self.movers: list = []  # (Mover, body id) of each moving obstacle (odg/sim/movers.py)
@@ -239,6 +240,7 @@ class World:
             k = len(self.post_map_groups)
             self.bodies.update({b: BodyInfo(f"post_map_{k}:{o.kind}", "post_map_obstacle", k) for b in ids})
             self.movable_bodies += ids
+            self._post_map_group_of.update({b: k for b in ids})
             self.post_map_groups.append(ids)
 
     def add_movers(self, crossings: list) -> None:
@@ -285,10 +287,19 @@ class World:
         """(K,) distance from the robot's body to each post-map obstacle (any of its parts),
         from the true scene; ``inf`` beyond ``within`` metres; negative when penetrating."""
         out = np.full(len(self.post_map_groups), np.inf)
-        for k, g in enumerate(self.post_map_groups):
-            for b in g:
-                for c in self.bc.getClosestPoints(self.robot_id, b, within):
-                    out[k] = min(out[k], float(c[8]))
+        if not self.post_map_groups:
+            return out
+        # Only bodies whose broadphase box overlaps the robot's grown by ``within`` can be that close
+        # (one query instead of one distance query per body: env=barn_unmapped has 50-200 of them,
+        # queried on every physics sub-step); the distances are the same calls as before.
+        lo, hi = self.bc.getAABB(self.robot_id)
+        near = self.bc.getOverlappingObjects([a - within for a in lo], [a + within for a in hi]) or ()
+        for b in dict.fromkeys(b for b, _ in near):
+            k = self._post_map_group_of.get(b)
+            if k is None:
+                continue
+            for c in self.bc.getClosestPoints(self.robot_id, b, within):
+                out[k] = min(out[k], float(c[8]))
         return out
 
     # ------------------------------------------------------------------ cameras

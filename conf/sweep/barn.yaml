@@ -1,0 +1,23 @@
+# @package _global_
+# The BARN benchmark (issue 30): the reported set of 50 worlds spread uniformly over 0-249
+# (0, 5, ..., 245; BARN numbers its worlds by difficulty, so the set spans it) x the six methods x
+# both variants (barn: the cylinders on the overhead map; barn_unmapped: they appear after mapping,
+# static) x both robots (the TurtleBot 4 and the Jackal-sized disc, conf/robot/jackal.yaml) x 2
+# seeds, under the benchmark's rules (conf/episode/barn.yaml; records carry barn_score).
+# 6 x 2 x 50 x 2 x 2 = 2,400 episodes, each up to 100 s simulated (400 control steps): on 2 cores
+# with 2 joblib workers roughly a day. Choose any parameter on +sweep=barn_val (disjoint worlds).
+# Worlds 250-299 are the benchmark's unseen ones: run them from their .world files (env.world_file).
+#   python run.py -m +sweep=barn hydra/launcher=joblib hydra.launcher.n_jobs=2      (resumable)
+#   python runners/tables.py multirun/barn --ci          # CIs clustered by world (barn_<K> = a layout)
+# Each world is its own env name (barn_<K>, barn_unmapped_<K>): records pair across methods by
+# world, and the CI tables pool each variant's worlds into its family (odg/analysis/stats.py).
+sweep_name: barn
+hydra:
+  sweeper:
+    params:
+      method: nomad,navidiffusor,odg_noca,odg_full,odg_plus_geo,mppi
+      env: barn,barn_unmapped
+      env.world: range(0,250,5)
+      robot: turtlebot4,jackal
+      episode: barn
+      seed: 0,1
