@@ -1,7 +1,7 @@
 """Whole-protocol wall time: the paper's 72 episodes with the joblib launcher at 1 and 2 workers.
 
     python benchmarks/bench_protocol.py [--workers 1,2] [--no-scaling] [--out benchmarks/out/protocol]
-                                        [--reference docs/results/results.csv]
+                                        [--reference docs/results/archive/v1/paper/results.csv]
                                         [--json PATH | --update-tracked] [-- extra run.py overrides]
 
 Each worker count runs ``python run.py -m +sweep=paper hydra/launcher=joblib
@@ -139,7 +139,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", default="1,2")
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "out" / "protocol")
-    ap.add_argument("--reference", type=Path, default=ROOT / "docs" / "results" / "results.csv")
+    ap.add_argument("--reference", type=Path, default=ROOT / "docs" / "results" / "archive" / "v1" / "paper" / "results.csv")
     ap.add_argument("--no-scaling", action="store_true")
     add_json_argument(ap, __file__)
     a = ap.parse_args(argv)

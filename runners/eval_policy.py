@@ -1,7 +1,7 @@
 """Is the policy good enough? Unguided exploration and goal reaching in unseen rooms.
 
     python runners/eval_policy.py --rooms 20 --seconds 60 [--checkpoint PATH] [--out DIR] [--masked-goal-control]
-    python runners/eval_policy.py --resummarize docs/results/policy_eval_v5   # summary + gates from the archive
+    python runners/eval_policy.py --resummarize docs/results/policy_eval_v10   # summary + gates from the archive
     python runners/eval_policy.py --resummarize DIR --seed 10                # an archive made with --seed 10
     python runners/eval_policy.py --compare DIR_A DIR_B    # two checkpoints on the same goal trials: exact McNemar
 

@@ -2,7 +2,7 @@
 (centre to the nearest obstacle) and its goal image's view depth (free distance ahead).
 
     python runners/goal_geometry.py --out docs/results/goal_geometry/v5                     # ~20 s
-    python runners/goal_geometry.py --alt-goal-clearance 0.18 --out docs/results/goal_geometry/v10
+    python runners/goal_geometry.py --alt-goal-clearance 0.18 --out docs/results/goal_geometry/v10_rule
 
 Trial goals: ``odg.training.policy_eval.goal_trial_setup`` of seeds 500 .. 500 + ``--trials`` - 1 (the gate's
 500-509, then the fresh trials). Data goals, from ``--data`` (the v5 data by default):

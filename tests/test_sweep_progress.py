@@ -2,7 +2,7 @@
 sweeper's params, the ETA line, the worker-side outcome of a job (done / skipped / failed), a real
 2-episode multirun's final line, and runners/tables.py on a sweep that is still running.
 
-Records are real ones (docs/results/records.jsonl.gz) written with the real record writer."""
+Records are real ones (docs/results/archive/v1/paper/records.jsonl.gz) written with the real record writer."""
 
 from __future__ import annotations
 
@@ -30,7 +30,7 @@ BASIC = "hydra._internal.core_plugins.basic_sweeper.BasicSweeper"
 def real_records() -> dict:
     """(method, env, path, seed) -> a real archived record (noobs, path 1)."""
     out = {}
-    for r in load_archive(ROOT / "docs" / "results" / "records.jsonl.gz"):
+    for r in load_archive(ROOT / "docs" / "results" / "archive" / "v1" / "paper" / "records.jsonl.gz"):
         if r["env"] == "noobs" and r["path"] == 1:
             out.setdefault((r["method"], r["seed"]), {k: v for k, v in r.items() if k not in ("_dir", "episode_dir")})
     return out

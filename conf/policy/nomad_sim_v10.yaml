@@ -4,7 +4,7 @@
 # (goal_pose_weight 0.5, own-route goals 0-60 steps ahead; conf/train.yaml's v10 line).
 # runners/eval_policy.py: every gate holds at 2 threads (goal passes 7/10) and at 1 thread (8/10),
 # the first candidate to do so; on 30 fresh trials it passes as many as v8 (18/30 each):
-# docs/results/policy_eval_v10/ (README "Goals closer to an obstacle than any training goal").
+# docs/results/policy_eval_v10/ (docs/policy.md).
 defaults:
   - nomad_sim
   - _self_

@@ -1,7 +1,7 @@
 # The v4 candidate (not the default): 8,000 steps warm-started from v2 on v2's frames with the v4
 # labels (a goal-masked sample's label drawn among its own route and the expert's routes toward 3
 # sector goals from the same pose; goal frames up to 40 steps ahead; conf/train.yaml).
-# Gates: docs/results/policy_eval_v4/policy_eval.json (README "A v4 candidate").
+# Gates: docs/results/archive/policy_eval_v4/policy_eval.json (docs/policy.md, "v4").
 defaults:
   - nomad_sim
   - _self_
