@@ -419,7 +419,7 @@ def test_invalid_depth_pixels_are_ignored(bad):
     rng = np.random.default_rng(0)
     for depth, intr, cal, fn, occ_state, kw in (
         (over, oi, oc, overhead_occupancy, OCCUPIED, {"bounds": BOUNDS}),
-        (on, ni, nc, traversability_bev, OBSTACLE, {}),
+        (on, ni, nc, traversability_bev, OBSTACLE, {"robot_radius": 0.17}),
     ):
         mask = rng.random(depth.shape) < 0.2
         vals = (rng.choice(np.array([np.nan, np.inf, 0.0, -3.0], np.float32), mask.sum()) if bad == "mixed"
