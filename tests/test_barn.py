@@ -299,3 +299,16 @@ def test_tables_show_the_score_where_records_carry_it():
     assert "P1 Score" in md and "| 0.250 |" in md.replace("**", "")
     ci = ci_markdown(records_to_frame(new))
     assert "Score ↑" in ci and "0.375" in ci  # odg_full's mean over its two worlds
+
+
+def test_sweeps_report_and_choose_on_disjoint_worlds():
+    def params(name):
+        with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+            cfg = compose("config", overrides=[f"+sweep={name}"], return_hydra_config=True)
+        return cfg.hydra.sweeper.params
+
+    rep, val = params("barn"), params("barn_val")
+    worlds = {k: set(eval(str(p["env.world"]), {"range": range})) for k, p in (("rep", rep), ("val", val))}
+    assert worlds["rep"] == set(range(0, 250, 5)) and len(worlds["val"]) == 25 and not worlds["rep"] & worlds["val"]
+    assert str(rep.episode) == "barn" and set(str(rep.robot).split(",")) == {"turtlebot4", "jackal"}
+    assert set(str(rep.method).split(",")) == {"nomad", "navidiffusor", "odg_noca", "odg_full", "odg_plus_geo", "mppi"}
