@@ -89,9 +89,9 @@ class Scene:
     true_free: np.ndarray  # cells the robot centre may occupy on the true scene
     true_grid: OccupancyGrid
     shortest_path_m: float
-    timings: dict = field(default_factory=dict)
-    planner: Callable = plan_path  # what made ``planned`` / ``segmentation`` (a replanner reuses them), radius bound
-    segmenter: Callable = segment_path
+    timings: dict
+    planner: Callable  # what made ``planned`` / ``segmentation`` with the robot's radius bound (a replanner reuses it)
+    segmenter: Callable
 
     @property
     def start(self) -> np.ndarray:
@@ -183,8 +183,7 @@ def prepare_scene(
         except PlanningError as e:
             raise PlanningError(f"{layout.source}: path {path_index} on the true scene: {e}") from None
         tm["scene_s"] = time.perf_counter() - t0
-        return Scene(layout, path_index, world, frames, grid, planned, seg, post, free, tg, ell, tm,
-                     planner=planner, segmenter=segmenter)
+        return Scene(layout, path_index, world, frames, grid, planned, seg, post, free, tg, ell, tm, planner, segmenter)
     except BaseException:
         world.close()
         raise
