@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 
 SWEEP ?= multirun/paper
 
-.PHONY: setup run test sweep tables figures report dataset train eval-policy bench clean
+.PHONY: setup run test sweep tables tables-all figures report dataset train eval-policy bench clean
 
 $(STAMP): pyproject.toml constraints.txt
 	$(PY) -m venv $(VENV)
@@ -28,6 +28,9 @@ sweep: $(STAMP)  ## the paper protocol: 4 methods x 2 envs x 3 paths x 3 seeds, 
 
 tables: $(STAMP)  ## the paper's Tables 1-2 (Markdown + LaTeX) from a finished sweep
 	$(BIN)/python runners/tables.py $(SWEEP)
+
+tables-all: $(STAMP)  ## every table under docs/results/ again from its records archive, in place (runners/tables_all.py)
+	$(BIN)/python runners/tables_all.py
 
 figures: $(STAMP)  ## Figs. 5-7 from a finished sweep
 	$(BIN)/python runners/figures.py $(SWEEP)

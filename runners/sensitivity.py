@@ -1,9 +1,11 @@
 """Guidance-weight sensitivity figure from a ``+sweep=guidance`` sweep.
 
-    python runners/sensitivity.py multirun/guidance
+    python runners/sensitivity.py multirun/guidance [--out DIR]
+    python runners/sensitivity.py docs/results/guidance/records.jsonl.gz --out DIR   # from the archive
 
 Writes ``sensitivity.png`` (SR, SPL, CR and closeness as heatmaps over w x eta, means over all
-envs, paths and seeds of each cell) and ``sensitivity.csv`` into the sweep dir.
+envs, paths and seeds of each cell) and ``sensitivity.csv`` into ``--out`` (default: the sweep
+dir, or the archive's folder).
 """
 
 from __future__ import annotations
@@ -19,8 +21,10 @@ from odg.cli import user_errors  # noqa: E402
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("sweep_dir", type=Path)
+    ap.add_argument("sweep_dir", type=Path, help="sweep dir, or its records.jsonl.gz archive")
+    ap.add_argument("--out", type=Path, default=None, help="output dir (default: the sweep dir or the archive's folder)")
     a = ap.parse_args(argv)
+    out_dir = a.out or (a.sweep_dir.parent if a.sweep_dir.is_file() else a.sweep_dir)
     with user_errors():
         import numpy as np
         import pandas as pd
@@ -36,7 +40,8 @@ def main(argv=None) -> int:
         df = pd.DataFrame(rows).dropna(subset=["w", "eta"])
         agg = df.groupby(["method", "w", "eta"]).agg(n=("success", "size"), SR=("success", "mean"), SPL=("spl", "mean"),
                                                        CR=("collided", "mean"), Clo=("closeness_m", "mean")).reset_index()
-        agg.to_csv(a.sweep_dir / "sensitivity.csv", index=False)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        agg.to_csv(out_dir / "sensitivity.csv", index=False)
         methods = sorted(agg.method.unique())
         fig = Figure(figsize=(13, 3.2 * len(methods)))
         FigureCanvasAgg(fig)
@@ -58,7 +63,7 @@ def main(argv=None) -> int:
                 ax.set_title(f"{m}: {col if col != 'Clo' else 'closeness [m]'}")
                 fig.colorbar(im, ax=ax, fraction=0.046)
         fig.tight_layout()
-        out = a.sweep_dir / "sensitivity.png"
+        out = out_dir / "sensitivity.png"
         fig.savefig(out, dpi=110)
         print(agg.to_string(index=False))
         print(f"[sensitivity] {out}")

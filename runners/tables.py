@@ -3,12 +3,15 @@
     python runners/tables.py multirun/paper [--out DIR] [--archive]
     python runners/tables.py multirun/procgen --ci     # force the CI tables (--no-ci: never)
     python runners/tables.py docs/results/procgen/records.jsonl.gz   # every table from an archive
+    python runners/tables.py docs/results/paper_n10/records.jsonl.gz --env-prefix randobs \
+        --methods odg_noca,odg_full --out DIR                          # the tables of a subset
 
-(Re)writes ``<sweep_dir>/results.csv`` from the complete ``episode.json`` records below the sweep
-dir, then writes ``table_<env>.md`` / ``table_<env>.tex`` per env (``noobs`` -> Table 1,
-``randobs`` -> Table 2) and ``summary.txt`` into the sweep dir (or ``--out``), and prints the
-Markdown tables and the summary. Generated layouts (``procgen_0``, ``procgen_1``, ...) are pooled
-into one table per family (``table_procgen.*``).
+(Re)writes ``results.csv`` from the complete ``episode.json`` records below the sweep dir, then
+``table_<env>.md`` / ``table_<env>.tex`` per env (``noobs`` -> Table 1, ``randobs`` -> Table 2)
+and ``summary.txt``, all into the sweep dir or, with ``--out DIR``, all into DIR (nothing is
+written beside the input then), and prints the Markdown tables and the summary. Generated
+layouts (``procgen_0``, ``procgen_1``, ...) are pooled into one table per family
+(``table_procgen.*``).
 
 It may run while the sweep is going: when the sweep dir's ``multirun.yaml`` names jobs that have
 no record yet, it first prints a progress table (done / expected / failed per method, env, path)
@@ -23,8 +26,12 @@ permutation p and Holm-adjusted p); CIs resample layouts (or (env, path) scenes)
 see ``odg/analysis/stats.py`` and ``odg/analysis/pvalues.py``.
 
 The input may be a records archive (``records.jsonl.gz``, ``odg/analysis/archive.py``) instead of
-a sweep dir: outputs then go next to it. ``--archive`` (on a sweep dir) also writes
-``records.jsonl.gz`` next to the tables, from which this runner rebuilds every table.
+a sweep dir: outputs then go next to it, or into ``--out``. ``--archive`` (on a sweep dir) also
+writes ``records.jsonl.gz`` next to the tables, from which this runner rebuilds every table.
+
+``--env-prefix`` and ``--methods`` keep only the records of those envs (name prefix) and methods
+before anything is written: the tables of one part of a sweep from the sweep's own archive
+(``docs/results/paper_n10/randobs/`` is made so, see ``docs/results/README.md``).
 """
 
 from __future__ import annotations
@@ -48,11 +55,18 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=None, help="output dir (default: the sweep dir)")
     ap.add_argument("--ci", action=argparse.BooleanOptionalAction, default=None,
                     help=f"write the confidence-interval and paired tables (default: when n >= {AUTO_CI_N} per cell)")
+    ap.add_argument("--paired", action=argparse.BooleanOptionalAction, default=True,
+                    help="with the CI tables, also the paired tables (--no-paired: only table_ci; the paired "
+                         "tables' permutation tests take most of the time)")
     ap.add_argument("--archive", action="store_true",
                     help="also write records.jsonl.gz (all records, per-step log dropped) next to the tables")
     ap.add_argument("--reference", action="append", default=[], metavar="METHOD",
                     help="also write table_paired_<METHOD>.md/.tex: METHOD minus every other method on the same "
                          "episodes (repeatable; table_paired.md stays odg_full's)")
+    ap.add_argument("--env-prefix", default="", metavar="PREFIX",
+                    help="only the records of envs whose name starts with PREFIX (e.g. randobs)")
+    ap.add_argument("--methods", default=None, metavar="A,B,...",
+                    help="only the records of these methods (comma-separated)")
     ap.add_argument("--wandb", action="store_true",
                     help="also log results.csv as a wandb table (offline unless WANDB_MODE=online)")
     args = ap.parse_args(argv)
@@ -66,14 +80,18 @@ def main(argv=None) -> int:
         except OdgError:
             _print_progress(args.sweep_dir)  # a sweep that has no record yet: still say what it expects
             raise
-        progress = _print_progress(args.sweep_dir, records)  # a sweep still running: each cell so far
+        subset = bool(args.env_prefix) or args.methods is not None
+        if subset:  # a part of the sweep: its progress against the whole sweep would say "incomplete"
+            records, progress = _select(records, args.env_prefix, args.methods), None
+        else:
+            progress = _print_progress(args.sweep_dir, records)  # a sweep still running: each cell so far
         from_archive = args.sweep_dir.is_file()
         sweep = args.sweep_dir.parent if from_archive else args.sweep_dir
-        csv = write_results_csv(sweep, records)
-        df = records_to_frame(records)
-        pooled = with_families(df).drop(columns="layout")  # procgen_0..29 -> procgen; noobs stays
         out = args.out or sweep
         out.mkdir(parents=True, exist_ok=True)
+        csv = write_results_csv(out, records)  # everything goes to --out, nothing beside the input
+        df = records_to_frame(records)
+        pooled = with_families(df).drop(columns="layout")  # procgen_0..29 -> procgen; noobs stays
         for env, (md, tex) in all_tables(pooled).items():
             if progress is not None and not progress.complete:
                 from odg.analysis.sweep_progress import incomplete_note
@@ -87,7 +105,7 @@ def main(argv=None) -> int:
         print(summary, end="")
         n_cell = min_cell_count(df)
         if args.ci or (args.ci is None and n_cell >= AUTO_CI_N):
-            _write_ci_tables(records_to_frame(records, with_env_seed=True), out, args.reference)
+            _write_ci_tables(records_to_frame(records, with_env_seed=True), out, args.reference, args.paired)
         if args.archive and from_archive:
             print("[tables] the input is an archive already: --archive ignored")
         elif args.archive:
@@ -98,6 +116,16 @@ def main(argv=None) -> int:
         if args.wandb:
             _log_wandb(df, sweep)
     return 0
+
+
+def _select(records: list[dict], env_prefix: str = "", methods: str | None = None) -> list[dict]:
+    """The records of envs named ``env_prefix...`` and of ``methods`` (comma-separated; None: all)."""
+    keep = None if methods is None else {m.strip() for m in methods.split(",") if m.strip()}
+    out = [r for r in records if str(r.get("env", "")).startswith(env_prefix)
+           and (keep is None or r.get("method") in keep)]
+    if not out:
+        raise OdgError(f"no record left after --env-prefix {env_prefix!r} --methods {methods!r}")
+    return out
 
 
 def _print_progress(sweep_dir: Path, records=None):
@@ -117,15 +145,17 @@ def _print_progress(sweep_dir: Path, records=None):
     return progress
 
 
-def _write_ci_tables(df, out: Path, references=()) -> None:
-    """table_ci.md/.tex and table_paired.md/.tex (paired ones only with odg_full present), and
-    table_paired_<ref>.md/.tex for each other reference method asked for."""
+def _write_ci_tables(df, out: Path, references=(), paired: bool = True) -> None:
+    """table_ci.md/.tex and (``paired``) table_paired.md/.tex (paired ones only with odg_full
+    present), and table_paired_<ref>.md/.tex for each other reference method asked for."""
     from odg.analysis.tables_ci import ci_latex, ci_markdown, paired_latex, paired_markdown
 
     md = ci_markdown(df)
     (out / "table_ci.md").write_text(md)
     (out / "table_ci.tex").write_text(ci_latex(df))
     print(md)
+    if not paired:
+        return
     pmd = paired_markdown(df)
     if pmd:
         (out / "table_paired.md").write_text(pmd)

@@ -117,11 +117,11 @@ def test_runner_archive_flag_and_tables_from_the_archive(tmp_path, capsys):
     arch = tmp_path / "a" / A.ARCHIVE_NAME
     assert arch.is_file()
     assert run([str(arch), "--ci", "--out", str(tmp_path / "b")]) == 0
-    names = sorted(p.name for p in (tmp_path / "a").iterdir() if p.name not in (A.ARCHIVE_NAME, "results.csv"))
+    names = sorted(p.name for p in (tmp_path / "a").iterdir() if p.name != A.ARCHIVE_NAME)
     assert "table_paired.md" in names and "table_procgen.tex" in names
     assert names == sorted(p.name for p in (tmp_path / "b").iterdir())
     for n in names:
         assert (tmp_path / "a" / n).read_text() == (tmp_path / "b" / n).read_text(), n
-    # results.csv goes next to the input: the sweep dir, or the archive's folder
-    assert (tmp_path / "a" / "results.csv").read_text() == (sweep / "results.csv").read_text()
+    # results.csv goes where the tables go (--out, compared above), never beside the input
+    assert "results.csv" in names and not (sweep / "results.csv").exists()
     capsys.readouterr()

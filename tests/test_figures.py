@@ -100,7 +100,7 @@ def test_tables_runner_out_dir(sweep, tmp_path):
     r = _run("tables.py", sweep, "--out", out)
     assert r.returncode == 0, r.stderr
     assert (out / "table_noobs.md").is_file() and (out / "summary.txt").is_file()
-    assert (sweep / "results.csv").is_file()
+    assert (out / "results.csv").is_file() and not (sweep / "results.csv").exists()  # all into --out
 
 
 def test_figures_runner(sweep):

@@ -123,3 +123,49 @@ def test_csv_roundtrip(tmp_path):
     back = read_results_csv(p)
     assert T.table_markdown(back, "noobs") == T.table_markdown(df, "noobs")
     assert T.table_latex(back, "randobs") == T.table_latex(df, "randobs")
+
+
+def _tables_runner():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "runners" / "tables.py"
+    spec = importlib.util.spec_from_file_location("tables_runner_out", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod.main
+
+
+def test_runner_on_an_archive_writes_everything_into_out(tmp_path, capsys):
+    """tables.py ARCHIVE --out DIR: results.csv and every table in DIR, nothing beside the archive."""
+    import shutil
+    from pathlib import Path
+
+    src = Path(__file__).resolve().parents[1] / "docs/results/archive/v1/paper/records.jsonl.gz"
+    arch = tmp_path / "in" / "records.jsonl.gz"
+    arch.parent.mkdir()
+    shutil.copyfile(src, arch)
+    out = tmp_path / "out"
+    assert _tables_runner()([str(arch), "--out", str(out)]) == 0
+    assert sorted(p.name for p in arch.parent.iterdir()) == ["records.jsonl.gz"]
+    made = sorted(p.name for p in out.iterdir())
+    assert made == ["results.csv", "summary.txt", "table_noobs.md", "table_noobs.tex",
+                    "table_randobs.md", "table_randobs.tex"]
+    assert len(read_results_csv(out / "results.csv")) == 72
+    capsys.readouterr()
+
+
+def test_runner_env_and_method_filters(tmp_path, capsys):
+    """--env-prefix / --methods: the tables of that part of the archive only."""
+    from pathlib import Path
+
+    arch = Path(__file__).resolve().parents[1] / "docs/results/archive/v1/paper/records.jsonl.gz"
+    run = _tables_runner()
+    assert run([str(arch), "--out", str(tmp_path / "a"), "--env-prefix", "randobs",
+                "--methods", "odg_noca,odg_full"]) == 0
+    df = read_results_csv(tmp_path / "a" / "results.csv")
+    assert set(df["env"]) == {"randobs"} and set(df["method"]) == {"odg_noca", "odg_full"} and len(df) == 18
+    assert not (tmp_path / "a" / "table_noobs.md").exists()
+    with pytest.raises(SystemExit) as e:  # nothing left: one line, exit 2 (odg.cli.user_errors)
+        run([str(arch), "--out", str(tmp_path / "b"), "--methods", "no_such_method"])
+    assert e.value.code == 2 and "no record left" in capsys.readouterr().err

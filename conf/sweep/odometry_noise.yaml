@@ -1,6 +1,8 @@
 # @package _global_
 # Odometry-noise robustness (beyond the paper, which assumes the odometry pose of §3.3.1 exact):
 # the four methods on Env-RandObs, paths 1-3, seeds 0-1, at four noise levels = 96 episodes.
+# The reported run (docs/results/odometry_noise/) used the first checkpoint, so this sweep pins it;
+# drop the policy line to run the default (v10).
 #   python run.py -m +sweep=odometry_noise hydra/launcher=joblib hydra.launcher.n_jobs=2
 #   python runners/odometry_figure.py multirun/odometry_noise
 # One knob k scales the whole noise model (odg/sim/odometry.py): per episode (drawn once from
@@ -12,6 +14,8 @@
 # deg/m) is uncalibrated or worn wheels; k = 0.1 (10 %, ~5.7 deg/m) is wheel slip on carpet or
 # pushing obstacles, a worst case. A single episode at one level:
 #   python run.py +sweep=odometry_noise odometry_noise_level=0.05 method=odg_full env=randobs
+defaults:
+  - override /policy: nomad_sim_v1
 sweep_name: odometry_noise
 odometry_noise_level: 0.0
 episode:
@@ -22,7 +26,7 @@ episode:
 hydra:
   sweeper:
     params:
-      method: nomad,navidiffusor,odg_noca,odg_full,odg_plus
+      method: navidiffusor,odg_noca,odg_full,odg_plus
       env: randobs
       path: 1,2,3
       seed: 0,1

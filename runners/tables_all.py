@@ -1,0 +1,233 @@
+"""Every table under docs/results/, rebuilt from the records archives (``make tables-all``).
+
+    python runners/tables_all.py                 # rebuild them all in place (docs/results/)
+    python runners/tables_all.py --check         # rebuild into a temp dir, compare byte for byte
+    python runners/tables_all.py --list          # the commands, one per line
+
+:data:`BUILDS` is the one list of what makes which files: ``runners/tables.py`` on a folder's
+``records.jsonl.gz`` (or on another folder's archive with ``--env-prefix`` / ``--methods``, for the
+tables of one part of a sweep) and ``runners/compare_policies.py`` on two archives. Files made
+from a sweep *directory* (``collisions.md`` and ``collision_causes.json``: the per-step log is not
+in the archive), figures and the policy-evaluation records are not rebuilt here;
+``docs/results/README.md`` says which and why. ``tests/test_results_tree.py`` checks the same list.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import filecmp
+import importlib.util
+import io
+import shutil
+import sys
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "docs" / "results"
+ARCHIVE = "records.jsonl.gz"
+#: the files runners/tables.py writes (besides the ones named by the env: table_<env>.md/.tex)
+TABLE_GLOBS = ("table_*.md", "table_*.tex", "summary.txt", "results.csv")
+
+
+@dataclass(frozen=True)
+class Tables:
+    """``runners/tables.py <records> --out <folder> <args>``; ``records`` defaults to the folder's own."""
+
+    folder: str
+    args: tuple[str, ...] = ()
+    records: str | None = None
+
+    def argv(self, out: Path) -> list[str]:
+        src = RESULTS / (self.records or f"{self.folder}/{ARCHIVE}")
+        return [str(src), "--out", str(out), *self.args]
+
+    def command(self) -> str:
+        src = f"docs/results/{self.records or f'{self.folder}/{ARCHIVE}'}"
+        return " ".join(["python runners/tables.py", src, "--out", f"docs/results/{self.folder}", *self.args])
+
+
+@dataclass(frozen=True)
+class Compare:
+    """``runners/compare_policies.py <before> <after> --labels A B [--env-prefix P] --out <file>``."""
+
+    file: str
+    before: str
+    after: str
+    labels: tuple[str, str] = ("v1", "v10")
+    env_prefix: str = ""
+    extra: tuple[str, ...] = field(default=())
+
+    @property
+    def folder(self) -> str:
+        return str(Path(self.file).parent)
+
+    def argv(self, out: Path) -> list[str]:
+        argv = [str(RESULTS / self.before / ARCHIVE), str(RESULTS / self.after / ARCHIVE),
+                "--labels", *self.labels, "--out", str(out / Path(self.file).name)]
+        return argv + (["--env-prefix", self.env_prefix] if self.env_prefix else [])
+
+    def command(self) -> str:
+        parts = ["python runners/compare_policies.py", f"docs/results/{self.before}/{ARCHIVE}",
+                 f"docs/results/{self.after}/{ARCHIVE}", "--labels", *self.labels]
+        if self.env_prefix:
+            parts += ["--env-prefix", self.env_prefix]
+        return " ".join(parts + ["--out", f"docs/results/{self.file}"])
+
+
+@dataclass(frozen=True)
+class Aggregate:
+    """``runners/<script>.py <folder>/records.jsonl.gz --out <folder>``: a figure runner whose table
+    (``files``, a CSV) is rebuilt; its figure is not (a PNG's bytes depend on matplotlib)."""
+
+    folder: str
+    script: str
+    files: tuple[str, ...]
+
+    def argv(self, out: Path) -> list[str]:
+        return [str(RESULTS / self.folder / ARCHIVE), "--out", str(out)]
+
+    def command(self) -> str:
+        return (f"python runners/{self.script}.py docs/results/{self.folder}/{ARCHIVE} "
+                f"--out docs/results/{self.folder}")
+
+
+GEO = ("--reference", "odg_plus_geo")
+#: every generated table under docs/results/, in the order docs/results/README.md lists them
+BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
+    Tables("paper"),
+    Tables("paper_n10"),
+    Tables("paper_n10/randobs", ("--env-prefix", "randobs", "--methods",
+                                 "odg_noca,odg_full_guidance_only,odg_full,odg_plus,odg_plus_geo", *GEO),
+           records=f"paper_n10/{ARCHIVE}"),
+    Tables("procgen", GEO),
+    Tables("randobs_reseed", GEO),
+    Tables("v1_rerun/paper_n10"),
+    Tables("v1_rerun/procgen"),
+    Tables("dynamic", ("--ci", *GEO)),
+    Tables("randobs_fixed", GEO),
+    Tables("replan"),
+    Tables("corridor"),
+    Tables("guidance"),
+    Aggregate("guidance", "sensitivity", ("sensitivity.csv",)),
+    Tables("odometry_noise"),
+    Aggregate("odometry_noise", "odometry_figure", ("odometry_noise.csv",)),
+    Tables("procgen_val/methods"),
+    Tables("procgen_val/plus_noreplan"),
+    Tables("procgen_val/plus"),
+    Tables("procgen_val/geo_rail0.08"),
+    Tables("procgen_val/geo_rail0.00"),
+    Tables("procgen_val/geo_rail0.15"),
+    Compare("compare/paper.md", "archive/v1/paper", "paper"),
+    Compare("compare/paper_n10_noobs.md", "archive/v1/paper_n10", "paper_n10", env_prefix="noobs"),
+    Compare("compare/paper_n10_randobs.md", "archive/v1/paper_n10", "paper_n10", env_prefix="randobs"),
+    Compare("compare/paper_n10_randobs_beyond.md", "archive/v1/paper_n10_randobs_geo", "paper_n10",
+            env_prefix="randobs"),
+    Compare("compare/paper_n10_noobs_v1_today.md", "v1_rerun/paper_n10", "paper_n10", ("v1_today", "v10"),
+            env_prefix="noobs"),
+    Compare("compare/paper_n10_randobs_v1_today.md", "v1_rerun/paper_n10", "paper_n10", ("v1_today", "v10"),
+            env_prefix="randobs"),
+    Compare("compare/procgen.md", "archive/v1/procgen", "procgen"),
+    Compare("compare/procgen_v1_today.md", "v1_rerun/procgen", "procgen", ("v1_today", "v10")),
+    Compare("compare/randobs_reseed.md", "archive/v1/randobs_reseed", "randobs_reseed"),
+    Compare("v1_rerun/archive_commit_replay/vs_archive.md", "archive/v1/paper_n10",
+            "v1_rerun/archive_commit_replay", ("archive_16dec", "d2726c8_21dec")),
+    Compare("v1_rerun/archive_commit_replay/vs_v1_rerun.md", "v1_rerun/archive_commit_replay",
+            "v1_rerun/paper_n10", ("d2726c8_21dec", "v1_rerun_19dec")),
+    # the first checkpoint's archives (superseded by the v10 sweeps above; docs/results/README.md)
+    Tables("archive/v1/paper"),
+    Tables("archive/v1/paper_n10"),
+    Tables("archive/v1/paper_n10/randobs", ("--env-prefix", "randobs", "--methods",
+                                            "odg_noca,odg_full_guidance_only,odg_full,odg_plus"),
+           records=f"archive/v1/paper_n10/{ARCHIVE}"),
+    Tables("archive/v1/paper_n10_randobs_geo", GEO),
+    Tables("archive/v1/procgen", GEO),
+    Tables("archive/v1/procgen/without_mppi_geo",
+           ("--methods", "nomad,navidiffusor,odg_noca,odg_full,odg_plus"), records=f"archive/v1/procgen/{ARCHIVE}"),
+    Tables("archive/v1/procgen/without_geo",
+           ("--methods", "nomad,navidiffusor,odg_noca,odg_full,odg_plus,mppi"), records=f"archive/v1/procgen/{ARCHIVE}"),
+    Tables("archive/v1/randobs_reseed", GEO),
+    Tables("archive/v1/randobs_reseed/without_geo", ("--methods", "odg_full,odg_plus"),
+           records=f"archive/v1/randobs_reseed/{ARCHIVE}"),
+)
+
+
+def _runner(name: str):
+    spec = importlib.util.spec_from_file_location(f"_odg_runner_{name}", ROOT / "runners" / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def build(b: Tables | Compare | Aggregate, out: Path, quiet: bool = True) -> list[Path]:
+    """Run one build into ``out`` (a fresh folder); returns the table files it wrote there."""
+    out.mkdir(parents=True, exist_ok=True)
+    script = {Tables: "tables", Compare: "compare_policies"}.get(type(b)) or b.script
+    sink = io.StringIO()
+    with contextlib.redirect_stdout(sink) if quiet else contextlib.nullcontext():
+        rc = _runner(script).main(b.argv(out))
+    if rc:
+        raise SystemExit(f"{b.command()}: exit {rc}\n{sink.getvalue()}")
+    made = sorted(p for p in out.iterdir() if p.is_file())
+    return [p for p in made if p.name in b.files] if isinstance(b, Aggregate) else made
+
+
+def built_names(b: Tables | Compare | Aggregate, folder: Path) -> list[str]:
+    """The tracked files of ``folder`` that build ``b`` makes."""
+    if isinstance(b, Compare):
+        return [Path(b.file).name]
+    if isinstance(b, Aggregate):
+        return list(b.files)
+    return sorted({p.name for g in TABLE_GLOBS for p in folder.glob(g)})
+
+
+def check(builds=BUILDS) -> list[str]:
+    """Rebuild every build into a temp dir; the problems (missing or differing files), empty when all agree."""
+    problems = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for i, b in enumerate(builds):
+            out = Path(tmp) / str(i)
+            made = {p.name for p in build(b, out)}
+            for name in built_names(b, RESULTS / b.folder):
+                if name not in made:
+                    problems.append(f"{b.folder}/{name}: not made by `{b.command()}`")
+                elif not filecmp.cmp(RESULTS / b.folder / name, out / name, shallow=False):
+                    problems.append(f"{b.folder}/{name}: differs from `{b.command()}`")
+            if isinstance(b, Tables):
+                for name in sorted(made - set(built_names(b, RESULTS / b.folder))):
+                    problems.append(f"{b.folder}/{name}: made by `{b.command()}` but not in the tree")
+    return problems
+
+
+def rebuild_in_place(builds=BUILDS) -> None:
+    """Every build into a temp dir, then its table files copied over the tree's."""
+    with tempfile.TemporaryDirectory() as tmp:
+        for i, b in enumerate(builds):
+            print(f"[tables-all] {b.command()}", flush=True)
+            dest = RESULTS / b.folder
+            dest.mkdir(parents=True, exist_ok=True)
+            for f in build(b, Path(tmp) / str(i)):
+                shutil.copyfile(f, dest / f.name)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--check", action="store_true", help="rebuild into a temp dir and compare; exit 1 on a difference")
+    ap.add_argument("--list", action="store_true", help="print the commands")
+    a = ap.parse_args(argv)
+    if a.list:
+        print("\n".join(b.command() for b in BUILDS))
+        return 0
+    if a.check:
+        problems = check()
+        print("\n".join(problems) if problems else f"[tables-all] {len(BUILDS)} builds: every file identical")
+        return 1 if problems else 0
+    rebuild_in_place()
+    print(f"[tables-all] {len(BUILDS)} builds rebuilt in place (git status docs/results shows what changed)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
