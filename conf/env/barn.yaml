@@ -36,8 +36,8 @@ generator:
   # unknown). Mounted 3.5 m up, wide-angle 110 deg x 93 deg (640 x 480, 4:3): each sees 10.0 x 7.4 m
   # of floor, and at the cylinders' tops (0.5 m) 8.6 x 6.3 m, so together they cover the whole room
   # with 1.5 m of overlap at the floor; the middle one looks straight down on the obstacle field
-  # (y 5-9.6), where occlusion shadows behind the cylinders would otherwise close gaps
-  # (at 3.0 m the shadows closed the 0.32 m disc's route on the map of 2 of 5 worlds tried).
+  # (y 5-9.6), keeping the occlusion shadows behind the cylinders short. Tried at 3.0 m: the fused
+  # map of 2 of 5 worlds (140, 245) had no route for the 0.32 m Jackal disc; at 3.5 m all 5 had one.
   overhead_cameras:
     - {position: [3.25, 2.4167], height: 3.5, hfov_deg: 110, width: 640, height_px: 480}
     - {position: [3.25, 7.25], height: 3.5, hfov_deg: 110, width: 640, height_px: 480}
