@@ -2,8 +2,8 @@
 # Defaults follow NoMaD's train/config/nomad.yaml where it applies (goal_mask_prob 0.5,
 # alpha 1e-4, AdamW, cosine schedule with warm-up, EMA power 0.75, 10 diffusion steps,
 # context 3, horizon 8, 96x96 frames). Deviations, all forced by 2 CPU cores:
-#   arch: EfficientNet width/depth 0.35 (same module tree; DESIGN §5 measured ~1 s/step at batch 32)
-#   steps/lr: NoMaD trains far longer at lr 1e-4; our short runs use lr 3e-4 (see README).
+#   arch: EfficientNet width/depth 0.35 (same module tree; docs/architecture.md §5 measured ~1 s/step at batch 32)
+#   steps/lr: NoMaD trains far longer at lr 1e-4; our short runs use lr 3e-4 (see docs/policy.md).
 #   recipe: fast = plain swish + channels-last (same loss, benchmarks/bench_train.py); eager = v1's.
 # v5 (this file): v4's recipe on v5 data (runners/make_dataset.py --alt-goals 5 --alt-fov 270
 # --alt-goal-frames): 5 alternatives, one per 54-degree sector of +-135 degrees (v4: 3 of +-90: a label set

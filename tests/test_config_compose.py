@@ -1,4 +1,4 @@
-"""Every config option composes; the method table of DESIGN §6 holds; parts instantiate."""
+"""Every config option composes; the method table of docs/architecture.md §6 holds; parts instantiate."""
 
 from __future__ import annotations
 

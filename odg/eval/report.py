@@ -1,4 +1,4 @@
-"""An episode's record (the JSON fields of DESIGN §7) and its files: map.npz, trajectory.png."""
+"""An episode's record (the JSON fields of docs/architecture.md §7) and its files: map.npz, trajectory.png."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ def _finite_or_none(a) -> list:
 
 def contact_fields(result: EpisodeResult) -> dict:
     """What was touched, for how long, how close the robot came to the obstacles the map never
-    saw and how far it pushed them (DESIGN §7)."""
+    saw and how far it pushed them (docs/architecture.md §7)."""
     clear = np.asarray(result.post_map_clearance_m, dtype=np.float64)
     disp = np.asarray(result.post_map_displacement_m, dtype=np.float64)
     finite = clear[np.isfinite(clear)]

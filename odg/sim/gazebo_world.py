@@ -1,4 +1,4 @@
-"""Gazebo SDF worlds -> :class:`~odg.sim.layout.Layout` (DESIGN §10), and the BARN courses.
+"""Gazebo SDF worlds -> :class:`~odg.sim.layout.Layout` (docs/architecture.md §10), and the BARN courses.
 
 **The importer** (:func:`read_world`, :func:`parse_world`) reads the static cylinders and boxes of an
 SDF ``.world`` file with :mod:`xml.etree` only (no ROS, no Gazebo): every ``<model>`` under

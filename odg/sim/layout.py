@@ -1,4 +1,4 @@
-"""Layout schema (DESIGN §3): a room, its furniture, post-map obstacles and start-goal paths.
+"""Layout schema (docs/architecture.md §3): a room, its furniture, post-map obstacles and start-goal paths.
 
 A layout is data, not code. :func:`parse_layout` validates a plain mapping (a Hydra ``env`` node
 or a YAML file) into frozen dataclasses; every problem raises :class:`LayoutError` with one line

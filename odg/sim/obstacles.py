@@ -1,4 +1,4 @@
-"""Seeded placement of post-map obstacles on the planned paths (DESIGN §3, paper §4.1).
+"""Seeded placement of post-map obstacles on the planned paths (docs/architecture.md §3, paper §4.1).
 
 The placement is a property of the environment (its ``random.seed``), not of the episode seed,
 so every method and seed meets the same obstacles. Each obstacle sits on one path's planned
