@@ -39,7 +39,7 @@ def synthetic() -> list[dict]:
 
 def test_sweep_covers_the_methods_three_paths_two_seeds_and_four_levels():
     p = SWEEP["hydra"]["sweeper"]["params"]
-    assert p["method"].split(",") == ["nomad", "navidiffusor", "odg_noca", "odg_full", "odg_plus"]
+    assert p["method"].split(",") == ["navidiffusor", "odg_noca", "odg_full", "odg_plus"]  # docs/results/odometry_noise
     assert p["env"] == "randobs" and p["path"] == "1,2,3" and p["seed"] == "0,1"
     levels = [float(v) for v in str(p["odometry_noise_level"]).split(",")]
     assert len(levels) >= 4 and levels[0] == 0.0 and levels == sorted(levels)
@@ -72,7 +72,7 @@ def test_sweep_subdirs_are_distinct_and_name_the_level():
         assert f"odometry_noise_level={combo[keys.index('odometry_noise_level')]}" in name
         assert "sweep" not in name and "launcher" not in name
         names.add(name)
-    assert len(names) == math.prod(len(str(v).split(",")) for v in params.values()) == 120
+    assert len(names) == math.prod(len(str(v).split(",")) for v in params.values()) == 96
 
 
 def test_aggregate_means_and_standard_errors():
