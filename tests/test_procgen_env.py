@@ -153,7 +153,7 @@ def test_cli_bad_seed_exits_with_one_line():
 def test_sweep_configs():
     p = yaml.safe_load((CONF / "sweep" / "procgen.yaml").read_text())["hydra"]["sweeper"]["params"]
     assert p["env"] == "procgen" and p["env.seed"] == "range(0,30)" and p["path"] == "1,2,3"
-    assert p["method"] == "nomad,navidiffusor,odg_noca,odg_full"
+    assert p["method"] == "nomad,navidiffusor,odg_noca,odg_full,odg_plus,odg_plus_geo"  # docs/results/procgen
     q = yaml.safe_load((CONF / "sweep" / "paper_n10.yaml").read_text())["hydra"]["sweeper"]["params"]
     assert q["seed"] == "range(0,10)" and q["env"] == "noobs,randobs"
     # sweep job dirs stay distinct per layout: env.seed is part of override_dirname
