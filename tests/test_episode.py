@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
-from conftest import ROOT, run_cli
+from conftest import ROOT, run_main
 
 METHODS = ("nomad", "navidiffusor", "odg_noca", "odg_full")
 RECORD_KEYS = {"method": str, "env": str, "path": int, "seed": int, "success": bool, "closeness_m": float,
@@ -73,26 +73,28 @@ def test_guidance_changes_the_executed_path(tiny_conf_dir, tiny_checkpoint, tmp_
     assert not np.allclose(recs["nomad"]["trajectory"], recs["odg_noca"]["trajectory"])
 
 
-def test_cli_single_run_and_multirun(tiny_conf_dir, tiny_checkpoint, tmp_path):
-    common = [f"hydra.searchpath=[file://{tiny_conf_dir}]", "env=tiny", f"policy.checkpoint={tiny_checkpoint}",
-              "episode.time_budget_s=0.5"]
-    r = run_cli(["run.py", *common, f"hydra.run.dir={tmp_path / 'single'}"])
+def test_cli_single_run_and_multirun(tiny_multirun, tmp_path):
+    import shutil
+
+    common = tiny_multirun.common
+    r = run_main(["run.py", *common, f"hydra.run.dir={tmp_path / 'single'}"])
     assert r.returncode == 0, r.stderr
     assert "[episode] odg_full tiny path=1 seed=0" in r.stdout
-    sweep = tmp_path / "sweep"
-    r = run_cli(["run.py", "-m", *common, "method=nomad,odg_full", f"hydra.sweep.dir={sweep}"])
+    r = tiny_multirun.result  # run.py -m ... method=nomad,odg_full hydra.sweep.dir=<its dir>
     assert r.returncode == 0, r.stderr
+    sweep = tmp_path / "sweep"
+    shutil.copytree(tiny_multirun.dir, sweep)  # the rerun writes: into a copy of the shared sweep
     recs = sorted(sweep.glob("*/episode.json"))
     assert len(recs) == 2
     names = sorted(p.parent.name for p in recs)
     assert names[0] != names[1] and "method=nomad" in names[0]
     assert (sweep / "results.csv").read_text().count("\n") == 3  # header + 2 episodes, written at sweep end
-    r2 = run_cli(["run.py", "-m", *common, "method=nomad,odg_full", f"hydra.sweep.dir={sweep}"])
+    r2 = run_main(["run.py", "-m", *common, "method=nomad,odg_full", f"hydra.sweep.dir={sweep}"])
     assert r2.returncode == 0 and r2.stdout.count("skipped") == 2
 
 
 def test_unknown_method_is_one_line(tmp_path):
-    r = run_cli(["run.py", "method=bogus", f"hydra.run.dir={tmp_path}"])
+    r = run_main(["run.py", "method=bogus", f"hydra.run.dir={tmp_path}"])
     assert r.returncode != 0
     assert "Traceback" not in r.stderr
     assert "bogus" in r.stderr

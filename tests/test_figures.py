@@ -1,17 +1,17 @@
-"""runners/tables.py and runners/figures.py on a hand-made sweep directory (subprocess)."""
+"""runners/tables.py and runners/figures.py on a hand-made sweep directory (as ``python runners/...``,
+in this process: conftest ``run_main``)."""
 
 from __future__ import annotations
 
 import json
-import os
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 
+from conftest import run_main
 from odg.mapping.grid import OccupancyGrid
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -70,9 +70,7 @@ def sweep(tmp_path) -> Path:
 
 
 def _run(script: str, *args) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, str(ROOT / "runners" / script), *map(str, args)],
-                          capture_output=True, text=True, cwd=ROOT, timeout=120,
-                          env={**os.environ, "MPLBACKEND": "Agg"})
+    return run_main([str(ROOT / "runners" / script), *map(str, args)], cwd=ROOT, env={"MPLBACKEND": "Agg"})
 
 
 def test_tables_runner(sweep):

@@ -120,11 +120,11 @@ def test_pretraining_resumes_where_the_budget_stopped_it(pose_setup):
 
 
 def test_runner_rejects_unknown_keys_and_missing_files_in_one_line(tmp_path):
-    from conftest import run_cli
+    from conftest import run_main
 
-    r = run_cli(["runners/pretrain_goal.py", "stpes=3"])
+    r = run_main(["runners/pretrain_goal.py", "stpes=3"])
     assert r.returncode != 0 and "unknown key(s) stpes" in r.stderr and "Traceback" not in r.stderr
-    r = run_cli(["runners/pretrain_goal.py", f"dataset={tmp_path / 'none.npz'}"])
+    r = run_main(["runners/pretrain_goal.py", f"dataset={tmp_path / 'none.npz'}"])
     assert r.returncode != 0 and "none.npz not found" in r.stderr and "Traceback" not in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
 

@@ -152,12 +152,12 @@ def test_probe_runner_gives_every_checkpoint_the_same_views_and_noise(tiny_check
 
 
 def test_probe_runner_needs_goal_views(tiny_checkpoint, tmp_path):
-    from conftest import run_cli
+    from conftest import run_main
 
     data = _npz(tmp_path / "v4.npz", goal_views=False)
-    r = run_cli(["runners/probe_goal.py", "--checkpoint", str(tiny_checkpoint), "--dataset", str(data)])
+    r = run_main(["runners/probe_goal.py", "--checkpoint", str(tiny_checkpoint), "--dataset", str(data)])
     assert r.returncode != 0 and "has no alternative goal views" in r.stderr and "Traceback" not in r.stderr
-    r = run_cli(["runners/probe_goal.py", "--dataset", str(tmp_path / "none.npz")])
+    r = run_main(["runners/probe_goal.py", "--dataset", str(tmp_path / "none.npz")])
     assert r.returncode != 0 and "not found" in r.stderr and "Traceback" not in r.stderr
 
 

@@ -11,7 +11,7 @@ import pytest
 import yaml
 from hydra import compose, initialize_config_dir
 
-from conftest import ROOT, run_cli
+from conftest import ROOT, run_main
 from odg.config import safe_dirname
 from odg.errors import OdgError
 from odg.analysis.odometry_sweep import AGG_COLUMNS, aggregate, figure, noise_level
@@ -113,10 +113,10 @@ def test_runner_writes_png_and_csv(tmp_path):
         d = sweep / f"job{i:03d}"
         d.mkdir(parents=True)
         (d / "episode.json").write_text(json.dumps(r))
-    r = run_cli(["runners/odometry_figure.py", str(sweep)])
+    r = run_main(["runners/odometry_figure.py", str(sweep)])
     assert r.returncode == 0, r.stderr
     assert (sweep / "odometry_noise.png").stat().st_size > 10_000
     csv = pd.read_csv(sweep / "odometry_noise.csv")
     assert tuple(csv.columns) == AGG_COLUMNS and len(csv) == 8
-    bad = run_cli(["runners/odometry_figure.py", str(tmp_path / "missing")])
+    bad = run_main(["runners/odometry_figure.py", str(tmp_path / "missing")])
     assert bad.returncode == 2 and "does not exist" in bad.stderr and "Traceback" not in bad.stderr

@@ -1,16 +1,16 @@
-"""runners/plan.py end to end (subprocess, as a user runs it) and its figure helpers."""
+"""runners/plan.py end to end (in this process, conftest ``run_main``; the one-line errors also in a
+fresh interpreter, as a user runs it) and its figure helpers."""
 
 from __future__ import annotations
 
 import json
-import os
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from conftest import run_cli, run_main
 from odg.mapping.grid import OccupancyGrid
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -28,12 +28,8 @@ paths:
 """
 
 
-def _run(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:
-    env = dict(os.environ, WANDB_MODE="disabled")
-    for k in ("HYDRA_FULL_ERROR", "ODG_DEBUG"):
-        env.pop(k, None)
-    return subprocess.run([sys.executable, PLAN, *args], cwd=ROOT, env=env, capture_output=True, text=True,
-                          timeout=timeout)
+def _run(*args: str, run=run_main) -> subprocess.CompletedProcess:
+    return run([PLAN, *args], cwd=ROOT, env={"HYDRA_FULL_ERROR": None})
 
 
 def _check_outputs(out: Path, n_paths: int) -> list[dict]:
@@ -108,13 +104,15 @@ def test_goal_inside_furniture_is_one_line_error(tmp_path):
     assert "paths[0].goal" in line and str(f) in line
 
 
+@pytest.mark.cli
 def test_unknown_env_and_malformed_yaml_are_one_line_errors(tmp_path):
     conf = tmp_path / "userconf"
     (conf / "env").mkdir(parents=True)
     (conf / "env" / "broken.yaml").write_text("name: broken\nroom: {size: [3, 3]\n")
-    line = _error_line(_run("env=no_such_env", f"hydra.run.dir={tmp_path / 'a'}"))
+    line = _error_line(_run("env=no_such_env", f"hydra.run.dir={tmp_path / 'a'}", run=run_cli))
     assert "no_such_env" in line and "noobs" in line
-    line = _error_line(_run(f"hydra.searchpath=[file://{conf}]", "env=broken", f"hydra.run.dir={tmp_path / 'b'}"))
+    line = _error_line(_run(f"hydra.searchpath=[file://{conf}]", "env=broken", f"hydra.run.dir={tmp_path / 'b'}",
+                            run=run_cli))
     assert "broken.yaml" in line and "line" in line
 
 

@@ -6,7 +6,7 @@ import math
 
 import pandas as pd
 import pytest
-from conftest import ROOT, run_cli
+from conftest import ROOT, run_main
 
 from odg.analysis.policy_compare import compare_policies, deltas_markdown
 
@@ -61,18 +61,18 @@ def test_runner_on_the_archived_paper_protocol(tmp_path):
     """v1's and v10's archived paper protocol (72 episodes each): NaviDiffusor's SPL is the mean of
     the two env tables' rows (v1 0.960 / 0.908, v10 0.649 / 0.700), 18 pairs."""
     out = tmp_path / "cmp.md"
-    r = run_cli(["runners/compare_policies.py", str(ROOT / "docs/results/archive/v1/paper/records.jsonl.gz"),
+    r = run_main(["runners/compare_policies.py", str(ROOT / "docs/results/archive/v1/paper/records.jsonl.gz"),
                  str(ROOT / "docs/results/paper/records.jsonl.gz"), "--labels", "v1", "v10", "--out", str(out)])
     assert r.returncode == 0, r.stderr
     row = next(line for line in out.read_text().splitlines() if line.startswith("| NaviDiffusor"))
     assert "| 18 |" in row and "0.934 → 0.675" in row
     assert "differ in a config key" not in out.read_text()  # only the policy differs between the two runs
     assert "Neither run recorded its provenance" in out.read_text()  # both archives predate the block
-    r = run_cli(["runners/compare_policies.py", str(ROOT / "docs/results/archive/v1/paper/records.jsonl.gz"),
+    r = run_main(["runners/compare_policies.py", str(ROOT / "docs/results/archive/v1/paper/records.jsonl.gz"),
                  str(ROOT / "docs/results/paper/records.jsonl.gz"), "--env-prefix", "noobs"])
     # the identical-trajectory counts are over the env prefix too: 3 paths x 3 seeds per method
     assert "NoMaD (exploration) 0/9 (SR changed in 4, CR in 5)" in r.stdout, r.stdout
-    r = run_cli(["runners/compare_policies.py", str(ROOT / "docs/results/archive/v1/paper/records.jsonl.gz"),
+    r = run_main(["runners/compare_policies.py", str(ROOT / "docs/results/archive/v1/paper/records.jsonl.gz"),
                  str(ROOT / "docs/results/paper/records.jsonl.gz"), "--env-prefix", "corridor"])
     assert r.returncode != 0 and r.stderr.strip().count("\n") == 0 and "no episode" in r.stderr
 

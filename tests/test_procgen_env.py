@@ -142,9 +142,9 @@ def test_generator_entry_errors():
 
 
 def test_cli_bad_seed_exits_with_one_line():
-    from conftest import run_cli
+    from conftest import run_main
 
-    r = run_cli(["run.py", "env=procgen", "env.seed=abc", "hydra.run.dir=/tmp/odg_test_badseed"], timeout=120)
+    r = run_main(["run.py", "env=procgen", "env.seed=abc", "hydra.run.dir=/tmp/odg_test_badseed"])
     assert r.returncode == 2
     err = [ln for ln in r.stderr.splitlines() if ln.strip()]
     assert len(err) == 1 and err[0].startswith("error: ") and "env.seed" in err[0], r.stderr

@@ -8,7 +8,7 @@ import json
 import numpy as np
 import pytest
 
-from conftest import ROOT, run_cli
+from conftest import ROOT, run_cli, run_main
 
 TIMING_KEYS = ("wall_time_s", "wall_total_s", "stage_ms", "scene_timings_s")
 PATHS = (1, 2)
@@ -67,8 +67,8 @@ def test_same_config_twice_is_bit_identical(reference, tiny_conf_dir, tiny_check
         np.testing.assert_array_equal(ma[k], mb[k])
 
 
-def _sweep(conf_dir, ckpt, sweep, paths, *launcher):
-    r = run_cli(["run.py", "-m", f"hydra.searchpath=[file://{conf_dir}]", "env=tiny", f"policy.checkpoint={ckpt}",
+def _sweep(run, conf_dir, ckpt, sweep, paths, *launcher):
+    r = run(["run.py", "-m", f"hydra.searchpath=[file://{conf_dir}]", "env=tiny", f"policy.checkpoint={ckpt}",
                  *COMMON, f"hydra.sweep.dir={sweep}", "path=" + ",".join(map(str, paths)), *launcher])
     assert r.returncode == 0, r.stderr[-3000:]
     recs = {}
@@ -80,14 +80,16 @@ def _sweep(conf_dir, ckpt, sweep, paths, *launcher):
 
 
 def test_basic_launcher_reversed_order_gives_identical_records(reference, tiny_conf_dir, tiny_checkpoint, tmp_path):
-    rev, r = _sweep(tiny_conf_dir, tiny_checkpoint, tmp_path / "rev", PATHS[::-1])
+    rev, r = _sweep(run_main, tiny_conf_dir, tiny_checkpoint, tmp_path / "rev", PATHS[::-1])
     assert r.stdout.index("path=2") < r.stdout.index("path=1")  # really ran in the other order
     for p in PATHS:
         _assert_same(reference[p][0], rev[p], f"path={p}: basic launcher, reversed order vs in-process")
 
 
+@pytest.mark.cli
 def test_joblib_two_workers_gives_identical_records(reference, tiny_conf_dir, tiny_checkpoint, tmp_path):
-    par, _ = _sweep(tiny_conf_dir, tiny_checkpoint, tmp_path / "jl", PATHS, "hydra/launcher=joblib",
+    """Two joblib worker processes started by a fresh `python run.py -m`: the same records as this process's."""
+    par, _ = _sweep(run_cli, tiny_conf_dir, tiny_checkpoint, tmp_path / "jl", PATHS, "hydra/launcher=joblib",
                     "hydra.launcher.n_jobs=2")
     for p in PATHS:
         _assert_same(reference[p][0], par[p], f"path={p}: joblib, 2 workers vs in-process")

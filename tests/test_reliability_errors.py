@@ -3,7 +3,10 @@
 
 End to end through ``run.py`` for everything a user types or points at; the depth-frame and
 selector cases call the mapping functions and the selector directly (their inputs are frames,
-not files).
+not files). ``run.py`` runs in this process (conftest ``run_main``: its argv, stdout/stderr,
+warnings and exit code as a fresh interpreter would have them); the tests marked ``cli`` run it in
+a fresh interpreter, as a user does (the exit code, the one line, a real traceback, joblib's
+worker processes).
 """
 
 from __future__ import annotations
@@ -11,15 +14,13 @@ from __future__ import annotations
 import copy
 import os
 import shutil
-import subprocess
-import sys
 import warnings
 
 import numpy as np
 import pytest
 import yaml
 
-from conftest import ROOT, TINY_ENV, run_cli
+from conftest import ROOT, TINY_ENV, run_cli, run_main
 
 # ----------------------------------------------------------------------------- helpers
 
@@ -108,14 +109,14 @@ def _args(conf_dir, ckpt, tmp_path, *extra):
 
 @pytest.mark.parametrize("group", ["method", "env", "guidance", "selector", "policy"])
 def test_unknown_group_choice(group, tmp_path):
-    r = run_cli(["run.py", f"{group}=bogus", f"hydra.run.dir={tmp_path}"])
+    r = run_main(["run.py", f"{group}=bogus", f"hydra.run.dir={tmp_path}"])
     line = one_line_error(r, f"unknown {group} 'bogus'", "choose one of")
     assert not (tmp_path / ".hydra").exists()  # refused before Hydra made anything
     assert line
 
 
 def test_unknown_choice_in_a_sweep_list(tmp_path):
-    r = run_cli(["run.py", "-m", "method=nomad,odg_fulll", f"hydra.sweep.dir={tmp_path / 's'}"])
+    r = run_main(["run.py", "-m", "method=nomad,odg_fulll", f"hydra.sweep.dir={tmp_path / 's'}"])
     one_line_error(r, "unknown method 'odg_fulll'", "odg_full")
     assert not (tmp_path / "s").exists()
 
@@ -127,7 +128,7 @@ def test_unknown_choice_in_a_sweep_list(tmp_path):
 def test_bad_layout(case, bad_conf_dir, tiny_checkpoint, tmp_path):
     args = _args(bad_conf_dir, tiny_checkpoint, tmp_path)
     args[2] = f"env={case}"
-    r = run_cli(args)
+    r = run_main(args)
     one_line_error(r, str(bad_conf_dir / "env" / f"{case}.yaml"), *BAD_LAYOUTS[case][1])
     assert not (tmp_path / "run" / "episode.json").exists()
 
@@ -135,9 +136,7 @@ def test_bad_layout(case, bad_conf_dir, tiny_checkpoint, tmp_path):
 def test_bad_layout_traceback_on_request(bad_conf_dir, tiny_checkpoint, tmp_path):
     args = _args(bad_conf_dir, tiny_checkpoint, tmp_path)
     args[2] = "env=wrong_type"
-    env = dict(os.environ, WANDB_MODE="disabled", ODG_DEBUG="1")
-    env.pop("HYDRA_FULL_ERROR", None)
-    r = subprocess.run([sys.executable, *args], cwd=ROOT, env=env, capture_output=True, text=True, timeout=120)
+    r = run_main(args, env={"ODG_DEBUG": "1", "HYDRA_FULL_ERROR": None})
     assert r.returncode != 0
     assert "Traceback" in r.stderr and "LayoutError" in r.stderr and "furniture[0].height" in r.stderr
 
@@ -171,17 +170,17 @@ def bad_checkpoints(tiny_checkpoint, tmp_path_factory):
 
 def test_missing_checkpoint(tiny_conf_dir, tmp_path):
     ckpt = tmp_path / "nope" / "nomad.pth"
-    r = run_cli(_args(tiny_conf_dir, ckpt, tmp_path))
+    r = run_main(_args(tiny_conf_dir, ckpt, tmp_path))
     one_line_error(r, "checkpoint not found", str(ckpt))
 
 
 def test_truncated_checkpoint(tiny_conf_dir, bad_checkpoints, tmp_path):
-    r = run_cli(_args(tiny_conf_dir, bad_checkpoints["truncated"], tmp_path))
+    r = run_main(_args(tiny_conf_dir, bad_checkpoints["truncated"], tmp_path))
     one_line_error(r, str(bad_checkpoints["truncated"]), "corrupt or truncated")
 
 
 def test_checkpoint_of_another_architecture(tiny_conf_dir, bad_checkpoints, tmp_path):
-    r = run_cli(_args(tiny_conf_dir, bad_checkpoints["other_arch"], tmp_path))
+    r = run_main(_args(tiny_conf_dir, bad_checkpoints["other_arch"], tmp_path))
     n_unexp = len(bad_checkpoints["unexpected"])
     one_line_error(r, str(bad_checkpoints["other_arch"]), "does not match the architecture",
                    f"{len(bad_checkpoints['missing'])} missing", f"{n_unexp} unexpected",
@@ -192,8 +191,8 @@ def test_checkpoint_of_another_architecture(tiny_conf_dir, bad_checkpoints, tmp_
 
 
 def test_bad_budget_cli(tiny_conf_dir, tiny_checkpoint, tmp_path):
-    # one end to end (each costs a torch import); zero/negative budget and rate in-process below
-    r = run_cli(_args(tiny_conf_dir, tiny_checkpoint, tmp_path, "episode.time_budget_s=0"))
+    # one end to end through run.py; zero/negative budget and rate on EpisodeSettings below
+    r = run_main(_args(tiny_conf_dir, tiny_checkpoint, tmp_path, "episode.time_budget_s=0"))
     one_line_error(r, "episode.time_budget_s=0", "must be > 0")  # odg/schema.py, before EpisodeSettings
     assert not (tmp_path / "run" / "episode.json").exists()
 
@@ -223,9 +222,8 @@ BAD_CONFIG = {
 }
 
 
-@pytest.mark.parametrize("override", list(BAD_CONFIG))
-def test_bad_config_value(override, tmp_path):
-    r = run_cli(["run.py", "method=odg_full", "env=randobs", override, f"hydra.run.dir={tmp_path / 'run'}"])
+def _bad_config_value(run, override, tmp_path):
+    r = run(["run.py", "method=odg_full", "env=randobs", override, f"hydra.run.dir={tmp_path / 'run'}"])
     line = one_line_error(r, override.split("=")[0])
     assert r.returncode == 2
     assert line == BAD_CONFIG[override]
@@ -234,8 +232,20 @@ def test_bad_config_value(override, tmp_path):
         assert not (tmp_path / "run").exists()  # refused before Hydra composed or made anything
 
 
+@pytest.mark.parametrize("override", list(BAD_CONFIG))
+def test_bad_config_value(override, tmp_path):
+    _bad_config_value(run_main, override, tmp_path)
+
+
+@pytest.mark.cli
+@pytest.mark.parametrize("override", ["robot.max_v=0", "mapper.resolution=-0.05"])  # odg/schema.py; odg/cli.py
+def test_bad_config_value_in_a_fresh_interpreter(override, tmp_path):
+    """What a user types, as a user runs it: exit 2 and the one line, before and after Hydra composes."""
+    _bad_config_value(run_cli, override, tmp_path)
+
+
 def test_several_bad_config_values_one_line_each(tmp_path):
-    r = run_cli(["run.py", "seed=-1", "robot.max_v=0", f"hydra.run.dir={tmp_path / 'run'}"])
+    r = run_main(["run.py", "seed=-1", "robot.max_v=0", f"hydra.run.dir={tmp_path / 'run'}"])
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert sorted(ln for ln in r.stderr.splitlines() if ln.strip()) == [
         "error: robot.max_v=0: must be > 0 (m/s)", "error: seed=-1: must be an integer in [0, 2^32)"]
@@ -243,23 +253,23 @@ def test_several_bad_config_values_one_line_each(tmp_path):
 
 @pytest.mark.parametrize("var", ["ODG_DEBUG", "HYDRA_FULL_ERROR"])
 def test_bad_config_value_traceback_on_request(var, tmp_path):
-    env = {**os.environ, "WANDB_MODE": "disabled", "HYDRA_FULL_ERROR": "0", var: "1"}
-    r = subprocess.run([sys.executable, "run.py", "robot.max_v=0", f"hydra.run.dir={tmp_path / 'run'}"], cwd=ROOT,
-                       env=env, capture_output=True, text=True, timeout=120)
+    r = run_main(["run.py", "robot.max_v=0", f"hydra.run.dir={tmp_path / 'run'}"], env={var: "1"})
     assert r.returncode != 0
     assert "Traceback" in r.stderr and "ConfigError" in r.stderr and "robot.max_v=0: must be > 0 (m/s)" in r.stderr
 
 
-@pytest.mark.parametrize("launcher", ["basic", "joblib"])
+@pytest.mark.parametrize("launcher", ["basic", pytest.param("joblib", marks=pytest.mark.cli)])
 def test_sweep_with_a_bad_cell_runs_the_others(launcher, tiny_conf_dir, tiny_checkpoint, tmp_path):
     """The bad cell (first in the sweep) fails with one line naming the cell; the good one runs,
-    its record and results.csv are written, and the sweep exits 2 at its end."""
+    its record and results.csv are written, and the sweep exits 2 at its end (joblib: the cells
+    run in worker processes, the sweep in a fresh interpreter)."""
     import csv
     import json
 
     sweep = tmp_path / "sweep"
     extra = ["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"] if launcher == "joblib" else []
-    r = run_cli(["run.py", "-m", f"hydra.searchpath=[file://{tiny_conf_dir}]", "env=tiny",
+    run = run_cli if launcher == "joblib" else run_main
+    r = run(["run.py", "-m", f"hydra.searchpath=[file://{tiny_conf_dir}]", "env=tiny",
                  f"policy.checkpoint={tiny_checkpoint}", "episode.time_budget_s=0.5", "plot=false",
                  f"hydra.sweep.dir={sweep}", "seed=-1,0", *extra])
     assert r.returncode == 2, (r.stdout[-2000:], r.stderr[-2000:])
@@ -320,7 +330,7 @@ def test_stale_temp_removed_when_the_episode_runs(tiny_conf_dir, tiny_checkpoint
     run_dir = tmp_path / "run"
     run_dir.mkdir()
     (run_dir / ".episode.json.k1ll3d.tmp").write_text('{"complete": tr')
-    r = run_cli(_args(tiny_conf_dir, tiny_checkpoint, tmp_path, "plot=false"))
+    r = run_main(_args(tiny_conf_dir, tiny_checkpoint, tmp_path, "plot=false"))
     assert r.returncode == 0, r.stderr[-2000:]
     assert (run_dir / "episode.json").exists() and not list(run_dir.glob(".episode.json.*.tmp"))
 
@@ -337,16 +347,17 @@ def test_output_dir_not_writable(multirun, tiny_conf_dir, tiny_checkpoint, tmp_p
     key = "sweep" if multirun else "run"
     args = (["run.py", "-m", *args[1:], f"hydra.sweep.dir={target}", "seed=0,1"] if multirun
             else [*args, f"hydra.run.dir={target}"])
-    r = run_cli(args)
+    r = run_main(args)
     one_line_error(r, f"output dir {target}", f"{blocker} is not a directory", f"hydra.{key}.dir=")
 
 
+@pytest.mark.cli
 def test_output_dir_not_writable_traceback_on_request(tiny_conf_dir, tiny_checkpoint, tmp_path):
+    """A fresh interpreter's own traceback (Hydra fails creating the run dir, before run.py's code)."""
     blocker = tmp_path / "a_file"
     blocker.write_text("not a dir")
     args = _args(tiny_conf_dir, tiny_checkpoint, tmp_path)[:-1] + [f"hydra.run.dir={blocker / 'runs'}"]
-    env = dict(os.environ, WANDB_MODE="disabled", HYDRA_FULL_ERROR="1")
-    r = subprocess.run([sys.executable, *args], cwd=ROOT, env=env, capture_output=True, text=True, timeout=120)
+    r = run_cli(args, env={"HYDRA_FULL_ERROR": "1"})
     assert r.returncode != 0
     assert "Traceback" in r.stderr and "NotADirectoryError" in r.stderr
 

@@ -12,7 +12,7 @@ import time
 
 import pytest
 
-from conftest import ROOT, run_cli
+from conftest import ROOT, run_main
 
 SEEDS = (0, 1, 2, 3)
 
@@ -27,6 +27,8 @@ def _records(sweep):
     return sorted(sweep.glob("*/episode.json"))
 
 
+@pytest.mark.cli
+@pytest.mark.slow
 def test_sigkill_part_way_then_rerun_skips_finished(tiny_conf_dir, tiny_checkpoint, tmp_path):
     sweep = tmp_path / "sweep"
     env = dict(os.environ, WANDB_MODE="disabled", HYDRA_FULL_ERROR="0")
@@ -59,7 +61,7 @@ def test_sigkill_part_way_then_rerun_skips_finished(tiny_conf_dir, tiny_checkpoi
     full = next(iter(done.values()))[1]
     (sweep / last / "episode.json").write_bytes(full[: len(full) // 3])
 
-    r = run_cli(_sweep_args(tiny_conf_dir, tiny_checkpoint, sweep))
+    r = run_main(_sweep_args(tiny_conf_dir, tiny_checkpoint, sweep))  # the rerun: in this process
     assert r.returncode == 0, r.stderr[-3000:]
     assert r.stdout.count("(done before: skipped)") == len(done), r.stdout
     for name, (mtime, blob) in done.items():  # skipped, not recomputed

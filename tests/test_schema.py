@@ -34,14 +34,16 @@ def _compose(*overrides):
         return compose("config", overrides=list(overrides))
 
 
-def _compose_option(group: str, option: str):
+def _default_groups() -> set[str]:
+    """The groups conf/config.yaml's defaults list names (``override hydra/...`` entries aside)."""
+    defaults = yaml.safe_load((CONF / "config.yaml").read_text())["defaults"]
+    return {k for d in defaults if isinstance(d, dict) for k in d if not k.startswith("override ")}
+
+
+def _compose_option(group: str, option: str, default_groups: set[str]):
     """A group option composed into the default config (``+group=option`` for a group that is
-    not in the defaults list, such as ``sweep``)."""
-    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        try:
-            return compose("config", overrides=[f"{group}={option}"])
-        except Exception:  # noqa: BLE001 - not in the defaults list: append it
-            return compose("config", overrides=[f"+{group}={option}"])
+    not in the defaults list, such as ``sweep``); inside an ``initialize_config_dir`` block."""
+    return compose("config", overrides=[f"{group}={option}" if group in default_groups else f"+{group}={option}"])
 
 
 def _numeric_leaves(tree, prefix=""):
@@ -130,8 +132,9 @@ def test_bad_number_in_any_leaf_gives_valid_or_one_problem_naming_it(method):
     # every leaf (the validator takes ~5 ms a config: ~2 s per config for all of them), in a
     # seeded shuffled order so that no leaf's check depends on the one before it
     random.Random(f"schema-{method}").shuffle(leaves)
+    pristine = OmegaConf.create(raw)  # never changed: each leaf's original value (one copy, not one per leaf)
     for key in leaves:
-        original = OmegaConf.select(OmegaConf.create(raw), key)
+        original = OmegaConf.select(pristine, key)
         for bad in BAD_VALUES:
             _set(cfg, key, bad)
             try:
@@ -152,13 +155,16 @@ def test_bad_number_in_any_leaf_gives_valid_or_one_problem_naming_it(method):
 
 def test_every_shipped_option_is_valid():
     bad = {}
-    for group, option in _options():
-        cfg = _compose_option(group, option)
-        if OmegaConf.is_missing(cfg.policy, "checkpoint"):
-            cfg.policy.checkpoint = "/dev/null"
-        problems = check_config(cfg)
-        if problems:
-            bad[f"{group}={option}"] = [p.line for p in problems]
+    groups = _default_groups()
+    assert {"method", "env", "policy", "robot"} <= groups and "sweep" not in groups
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):  # one for all 80-odd composes
+        for group, option in _options():
+            cfg = _compose_option(group, option, groups)
+            if OmegaConf.is_missing(cfg.policy, "checkpoint"):
+                cfg.policy.checkpoint = "/dev/null"
+            problems = check_config(cfg)
+            if problems:
+                bad[f"{group}={option}"] = [p.line for p in problems]
     assert not bad, bad
 
 

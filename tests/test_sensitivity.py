@@ -5,15 +5,12 @@ from __future__ import annotations
 
 import itertools
 import json
-import os
-import subprocess
-import sys
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import ROOT, load_runner
+from conftest import ROOT, load_runner, run_main
 
 WS, ETAS = (0.01, 0.05, 0.2), (0.25, 1.0, 4.0)
 METHODS = ("odg_full", "odg_noca")
@@ -64,8 +61,7 @@ def sweep(tmp_path):
 
 def test_sensitivity_csv_holds_the_cell_means(sweep):
     d, want = sweep
-    r = subprocess.run([sys.executable, str(ROOT / "runners" / "sensitivity.py"), str(d)], capture_output=True,
-                       text=True, cwd=ROOT, timeout=120, env={**os.environ, "MPLBACKEND": "Agg"})
+    r = run_main([str(ROOT / "runners" / "sensitivity.py"), str(d)], cwd=ROOT, env={"MPLBACKEND": "Agg"})
     assert r.returncode == 0, r.stderr
     assert "1 episode.json file(s)" in r.stderr  # the incomplete record
     assert f"[sensitivity] {d / 'sensitivity.png'}" in r.stdout

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import pytest
-from conftest import ROOT, run_cli
+import pytest
+from conftest import ROOT, run_cli, run_main
 
 from odg.config import policy_checkpoint
 from odg.policy.checkpoint import load_nomad, load_state_dict_file, read_sidecar
@@ -48,7 +49,7 @@ def test_shipped_checkpoint_loads_strictly_and_is_small():
 
 
 def test_inspect_reports_the_shipped_checkpoint():
-    r = run_cli(["-m", "odg.policy.inspect", str(CKPT)])
+    r = run_main(["-m", "odg.policy.inspect", str(CKPT)])
     assert r.returncode == 0, r.stderr
     assert "param" in r.stdout.lower()
     # the numbers it reports are the checkpoint's own: 489 keys, 9,606,371 parameters today
@@ -57,13 +58,17 @@ def test_inspect_reports_the_shipped_checkpoint():
     assert f"OK (sidecar architecture), {n_keys} keys, {n_params:,} parameters" in r.stdout, r.stdout
 
 
+@pytest.mark.cli
 def test_default_run_uses_the_shipped_policy(tmp_path):
+    """`python run.py method=odg_full env=noobs` as a user types it (make run's command): a fresh
+    interpreter, the default policy, exit 0, the episode line and its files."""
     r = run_cli(["run.py", "method=odg_full", "env=noobs", "episode.time_budget_s=1", f"hydra.run.dir={tmp_path}"])
     assert r.returncode == 0, r.stderr
     assert "[episode] odg_full noobs path=1 seed=0" in r.stdout
     assert (tmp_path / "episode.json").exists() and (tmp_path / "trajectory.png").exists()
 
 
+@pytest.mark.slow
 def test_shipped_policy_explores_without_touching_anything(tmp_path):
     """Behaviour, not format: unguided NoMaD (goal masked) with the shipped weights, 15 s in the
     paper's noobs office from path 1's start, seed 1. Measured with v10 (seeds 1, 2): 4.01 / 4.06 m
@@ -76,7 +81,7 @@ def test_shipped_policy_explores_without_touching_anything(tmp_path):
 
     import numpy as np
 
-    r = run_cli(["run.py", "method=nomad", "env=noobs", "path=1", "seed=1", "episode.time_budget_s=15", "plot=false",
+    r = run_main(["run.py", "method=nomad", "env=noobs", "path=1", "seed=1", "episode.time_budget_s=15", "plot=false",
                  f"hydra.run.dir={tmp_path}"])
     assert r.returncode == 0, r.stderr
     rec = json.loads((tmp_path / "episode.json").read_text())

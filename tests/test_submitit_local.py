@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 
 import pandas as pd
+import pytest
 
 from conftest import ROOT, run_cli
 
@@ -18,6 +19,8 @@ METRICS = ("success", "closeness_m", "collided", "collisions", "spl", "path_leng
 TIMING_KEYS = ("wall_time_s", "wall_total_s", "stage_ms", "scene_timings_s", "_dir")
 
 
+@pytest.mark.cli
+@pytest.mark.slow
 def test_submitit_local_sweep_runs_both_episodes(tiny_conf_dir, tiny_checkpoint, tmp_path):
     sweep = tmp_path / "sweep"
     r = run_cli(["run.py", "-m", f"hydra.searchpath=[file://{tiny_conf_dir}]", "env=tiny",

@@ -15,7 +15,7 @@ import pytest
 import yaml
 from omegaconf import OmegaConf
 
-from conftest import ROOT, run_cli
+from conftest import ROOT
 from odg.analysis.archive import collect_records, load_archive
 from odg.analysis.sweep_progress import (STATUS_NAME, Progress, count_progress, eta_seconds, format_duration,
                                          jobs_of_config, progress_line, sweep_cells, sweep_jobs)
@@ -165,18 +165,17 @@ def test_monitor_lines_in_log_and_terminal_mode(tmp_path):
     assert out.count("\r\033[K") >= 3  # redrawn in place at every poll
 
 
-def test_real_multirun_prints_one_final_progress_line(tmp_path):
-    sweep = tmp_path / "sweep"
-    args = ["run.py", "-m", "env=noobs", "episode.time_budget_s=2", "seed=0,1", "plot=false",
-            f"hydra.sweep.dir={sweep}"]
-    r = run_cli(args, timeout=120)
+def test_real_multirun_prints_one_final_progress_line(tiny_multirun):
+    sweep, r = tiny_multirun.dir, tiny_multirun.result  # run.py -m ... method=nomad,odg_full (conftest)
     assert r.returncode == 0, r.stderr[-3000:]
     lines = [ln for ln in r.stderr.splitlines() if ln.startswith("[sweep] ")]
     assert lines[0].startswith("[sweep] 0/2 episodes")
     assert lines[-1].startswith("[sweep] 2/2 episodes (done 2, failed 0, skipped 0) elapsed ")
-    assert r.stdout.count("[episode] odg_full noobs path=1") == 2  # workers' own lines, on stdout
-    cells = sweep_cells(sweep)  # the multirun.yaml Hydra wrote: one cell, complete
-    assert [(c.method, c.env, c.path, c.done, c.expected) for c in cells.cells] == [("odg_full", "noobs", "1", 2, 2)]
+    for m in ("nomad", "odg_full"):  # workers' own lines, on stdout
+        assert r.stdout.count(f"[episode] {m} tiny path=1 seed=0") == 1, r.stdout
+    cells = sweep_cells(sweep)  # the multirun.yaml Hydra wrote: one cell per method, complete
+    assert [(c.method, c.env, c.path, c.done, c.expected) for c in cells.cells] == [("nomad", "tiny", "1", 1, 1),
+                                                                                 ("odg_full", "tiny", "1", 1, 1)]
     statuses = sorted(json.loads(p.read_text())["status"] for p in sweep.glob(f"*/{STATUS_NAME}"))
     assert statuses == ["done", "done"]  # (a rerun says skipped: test_job_outcome_written_by_the_worker)
 
