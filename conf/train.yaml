@@ -13,7 +13,7 @@
 # passed 6/10 goal trials, goal-conditioned 4/10). Warm-started from v4's exported weights; exported
 # as nomad_sim_v5 until it passes runners/eval_policy.py's gates. goal_alternatives 0.5, not 1: the
 # other half keep their own route's goal frames 0-40 steps ahead, the only samples that show the
-# approach to a goal close by. steps 6000: what one 85-min sitting holds at ~1.4 it/s. Other checkpoints:
+# approach to a goal close by. steps 6000: what 85 min of training holds at ~1.4 it/s. Other checkpoints:
 #   v11: dataset=data/sim_dataset_v10.npz init_from=checkpoints/nomad_sim_v8.pth freeze_goal_encoder=true goal_alternatives=0.5 steps=2500 threads=1 out_dir=checkpoints/train_v11 export=checkpoints/train_v11/nomad_sim_v11.pth
 #       (v11's dataset, the v5 data with the alternatives' goals down to 0.18 m from obstacles: python runners/make_dataset.py --recipe expert --rooms 128 --alt-goals 5 --alt-fov 270 --alt-goal-frames --alt-goal-clearance 0.18 --out data/sim_dataset_v10.npz)
 #   v10: init_from=checkpoints/nomad_sim_v8.pth goal_alternatives=0.5 goal_pose_weight=0.5 goal_pose_max_dist=60 steps=2500 threads=1 out_dir=checkpoints/train_v10 export=checkpoints/train_v10/nomad_sim_v10.pth
@@ -41,7 +41,7 @@ freeze_goal_encoder: false   # true: the goal encoder + compress_goal_enc stay a
 goal_pose_weight: 0.0   # > 0: the goal encoder trains, and + this x the goal-pose loss (runners/pretrain_goal.py's) on own-route pairs (beyond NoMaD)
 goal_pose_max_dist: 60  # those pairs' goals lie 0..this many steps ahead
 arch: {width_coefficient: 0.35, depth_coefficient: 0.35}
-steps: 6000      # v5 ran 6,000 (v4: 8,000 in 90 min at threads=2 on a quiet 2-core VM)
+steps: 6000      # v5 ran 6,000 (v4: 8,000 in 90 min at threads=2 on a quiet 2-core machine)
 batch_size: 32
 lr: 3.0e-4
 weight_decay: 0.01
