@@ -1,6 +1,6 @@
 """Does a checkpoint read its goal image? The open-loop probe of :mod:`odg.training.goal_probe`.
 
-    python runners/probe_goal.py --checkpoint odg/assets/nomad_sim_v5.pth [more ...] [--views 150] [--out DIR]
+    python runners/probe_goal.py --checkpoint checkpoints/nomad_sim_v5.pth [more ...] [--views 150] [--out DIR]
     python runners/probe_goal.py --resummarize docs/results/goal_probe   # the summaries, from the archived records
 
 On views drawn from the validation trajectories of the v5 data (conf/train.yaml's split, never
@@ -49,7 +49,7 @@ def resummarize(path: str) -> int:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--checkpoint", nargs="+", default=[str(ROOT / "odg/assets/nomad_sim_v5.pth")])
+    ap.add_argument("--checkpoint", nargs="+", default=[str(ROOT / "checkpoints/nomad_sim_v5.pth")])
     ap.add_argument("--dataset", default=str(ROOT / "data/sim_dataset_v5.npz"))
     ap.add_argument("--views", type=int, default=150)
     ap.add_argument("--seed", type=int, default=0)

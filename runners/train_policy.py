@@ -4,7 +4,7 @@
     python runners/train_policy.py max_minutes=45      # rerun the same command to resume
 
 Config: conf/train.yaml. The EMA weights are exported (fp16, official plain state dict + sidecar)
-to ``export`` (default odg/assets/nomad_sim.pth, the default ``policy=nomad_sim``) at every save.
+to ``export`` (conf/train.yaml: under checkpoints/, never into the package) at every save.
 """
 
 from __future__ import annotations

@@ -98,7 +98,7 @@ def r2_scores(pred: np.ndarray, target: np.ndarray) -> np.ndarray:
 @dataclass
 class GoalPretrainConfig:
     dataset: str = "data/sim_dataset_v5.npz"
-    init_from: str = "odg/assets/nomad_sim_v5.pth"
+    init_from: str = "checkpoints/nomad_sim_v5.pth"  # not shipped: python runners/fetch_checkpoint.py nomad_sim_v5
     out_dir: str = "checkpoints/goal_pose"
     export: str = "checkpoints/goal_pose/nomad_goal_pose.pth"
     freeze_encoder: bool = False  # True: train the head only (a linear probe of init_from's goal token)

@@ -44,7 +44,7 @@ from odg.training.train_common import _goal_modules, _split, _train_mode, prepar
 class TrainConfig:
     dataset: str = "data/sim_dataset.npz"
     out_dir: str = "checkpoints/train"
-    export: str = "odg/assets/nomad_sim.pth"
+    export: str = "checkpoints/nomad_sim.pth"  # outside the package: training never rewrites a shipped file
     arch: dict = field(default_factory=lambda: {"width_coefficient": 0.35, "depth_coefficient": 0.35})
     steps: int = 2000
     batch_size: int = 32
