@@ -87,6 +87,7 @@ def test_basic_launcher_reversed_order_gives_identical_records(reference, tiny_c
 
 
 @pytest.mark.cli
+@pytest.mark.slow
 def test_joblib_two_workers_gives_identical_records(reference, tiny_conf_dir, tiny_checkpoint, tmp_path):
     """Two joblib worker processes started by a fresh `python run.py -m`: the same records as this process's."""
     par, _ = _sweep(run_cli, tiny_conf_dir, tiny_checkpoint, tmp_path / "jl", PATHS, "hydra/launcher=joblib",

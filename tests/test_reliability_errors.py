@@ -258,7 +258,7 @@ def test_bad_config_value_traceback_on_request(var, tmp_path):
     assert "Traceback" in r.stderr and "ConfigError" in r.stderr and "robot.max_v=0: must be > 0 (m/s)" in r.stderr
 
 
-@pytest.mark.parametrize("launcher", ["basic", pytest.param("joblib", marks=pytest.mark.cli)])
+@pytest.mark.parametrize("launcher", ["basic", pytest.param("joblib", marks=[pytest.mark.cli, pytest.mark.slow])])
 def test_sweep_with_a_bad_cell_runs_the_others(launcher, tiny_conf_dir, tiny_checkpoint, tmp_path):
     """The bad cell (first in the sweep) fails with one line naming the cell; the good one runs,
     its record and results.csv are written, and the sweep exits 2 at its end (joblib: the cells

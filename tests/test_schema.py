@@ -153,6 +153,7 @@ def test_bad_number_in_any_leaf_gives_valid_or_one_problem_naming_it(method):
 # ----------------------------------------------------------------------------- shipped options
 
 
+@pytest.mark.slow
 def test_every_shipped_option_is_valid():
     bad = {}
     groups = _default_groups()

@@ -59,6 +59,7 @@ def test_inspect_reports_the_shipped_checkpoint():
 
 
 @pytest.mark.cli
+@pytest.mark.slow
 def test_default_run_uses_the_shipped_policy(tmp_path):
     """`python run.py method=odg_full env=noobs` as a user types it (make run's command): a fresh
     interpreter, the default policy, exit 0, the episode line and its files."""

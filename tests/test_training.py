@@ -125,6 +125,7 @@ def test_samples_follow_nomad_conventions(tiny_dataset):
     assert set(np.unique(b["goal_mask"].numpy())) <= {0, 1}
 
 
+@pytest.mark.slow
 def test_loss_falls_in_a_short_training_run(tiny_dataset, tmp_path):
     """30 steps of a tiny model (lr 1e-3, batch 8, seed 0, ~13 s): the training ε-MSE falls from
     1.18 (mean of steps 1-5) to 0.34 (steps 26-30), ratio 0.29, and the EMA validation loss on its
@@ -180,6 +181,7 @@ def test_train_export_and_resume(tiny_dataset, tmp_path):
     assert read_sidecar(tmp_path / "sim.pth")["trained_steps"] == 3
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("extra", [{}, {"goal_aux_weight": 0.5}, {"goal_pose_weight": 0.5, "goal_pose_max_dist": 10}],
                          ids=["official", "goal_aux", "goal_pose"])
 def test_resumed_training_equals_training_in_one_go(tiny_dataset, tmp_path, extra):
