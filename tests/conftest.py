@@ -113,8 +113,10 @@ def run_main(args: list[str], cwd: Path = ROOT, timeout: float | None = None, en
     files (what C code prints is caught too), Python's start-up warning filters apply and
     warnings print to stderr, log records without a handler reach stderr (logging's last
     resort), ``SystemExit`` gives the exit code and any other exception prints its traceback and
-    exit code 1, as the interpreter does. What the process would have built once (torch, Hydra,
-    the policy cache) is already here: a test pays for the command, not for the start-up.
+    exit code 1, as the interpreter does; afterwards Hydra's run state (``HydraConfig``, which
+    odg.sim.layout reads, and ``JobRuntime``) is as before. What the process would have built once
+    (torch, Hydra, the policy cache) is already here: a test pays for the command, not for the
+    start-up.
     ``timeout`` is accepted for :func:`run_cli`'s signature and not enforced."""
     import contextlib
     import io
@@ -125,6 +127,9 @@ def run_main(args: list[str], cwd: Path = ROOT, timeout: float | None = None, en
     import traceback
     import warnings
 
+    from hydra.core.hydra_config import HydraConfig
+    from hydra.core.utils import JobRuntime
+
     full = _cli_env(env)
     module = args[1] if args[0] == "-m" else None
     rest = args[2:] if module else args[1:]
@@ -133,6 +138,8 @@ def run_main(args: list[str], cwd: Path = ROOT, timeout: float | None = None, en
                  stdout=sys.stdout, stderr=sys.stderr)
     root_log = logging.getLogger()
     saved_log = (root_log.handlers[:], root_log.level)
+    saved_hydra = HydraConfig.instance().cfg, JobRuntime.instance().conf
+    saved_module = sys.modules.get(module) if module else None
     code = 0
     with tempfile.TemporaryFile() as out_f, tempfile.TemporaryFile() as err_f:
         for s in (sys.stdout, sys.stderr):
@@ -190,6 +197,9 @@ def run_main(args: list[str], cwd: Path = ROOT, timeout: float | None = None, en
             os.chdir(saved["cwd"])
             root_log.handlers[:] = saved_log[0]
             root_log.setLevel(saved_log[1])
+            HydraConfig.instance().cfg, JobRuntime.instance().conf = saved_hydra
+            if saved_module is not None:
+                sys.modules[module] = saved_module
             _clear_global_hydra()
         out_f.seek(0)
         err_f.seek(0)
