@@ -1,5 +1,5 @@
 """runners/tables.py and runners/figures.py on a hand-made sweep directory (as ``python runners/...``,
-in this process: conftest ``run_main``)."""
+in this process: conftest ``run_main``; the empty-sweep error also in a fresh interpreter)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import run_main
+from conftest import run_cli, run_main
 from odg.mapping.grid import OccupancyGrid
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -69,8 +69,8 @@ def sweep(tmp_path) -> Path:
     return d
 
 
-def _run(script: str, *args) -> subprocess.CompletedProcess:
-    return run_main([str(ROOT / "runners" / script), *map(str, args)], cwd=ROOT, env={"MPLBACKEND": "Agg"})
+def _run(script: str, *args, run=run_main) -> subprocess.CompletedProcess:
+    return run([str(ROOT / "runners" / script), *map(str, args)], cwd=ROOT, env={"MPLBACKEND": "Agg"})
 
 
 def test_tables_runner(sweep):
@@ -143,10 +143,11 @@ def test_figures_runner_names_why_fig5_and_fig7_are_missing(tmp_path):
     assert "none of the 1 odg_full episode record(s) in env randobs/noobs has a per-step log" in r.stderr
 
 
+@pytest.mark.cli
 @pytest.mark.parametrize("script", ["tables.py", "figures.py"])
 def test_empty_sweep_exit_2(tmp_path, script):
     (tmp_path / "empty").mkdir()
-    r = _run(script, tmp_path / "empty")
+    r = _run(script, tmp_path / "empty", run=run_cli)  # as a user runs it: a fresh interpreter
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ")
