@@ -11,13 +11,16 @@
 #   python runners/tables.py multirun/barn --ci          # CIs clustered by world (barn_<K> = a layout)
 # Each world is its own env name (barn_<K>, barn_unmapped_<K>): records pair across methods by
 # world, and the CI tables pool each variant's worlds into its family (odg/analysis/stats.py).
+# The order of the params is the order the episodes run (the first varies slowest): a variant x
+# robot block (600 episodes, all methods and worlds) finishes before the next begins, seed 0 of a
+# block before its seed 1, so a sweep stopped part way leaves whole tables; the rerun resumes.
 sweep_name: barn
 hydra:
   sweeper:
     params:
-      method: nomad,navidiffusor,odg_noca,odg_full,odg_plus_geo,mppi
       env: barn,barn_unmapped
-      env.world: range(0,250,5)
       robot: turtlebot4,jackal
-      episode: barn
       seed: 0,1
+      env.world: range(0,250,5)
+      method: nomad,navidiffusor,odg_noca,odg_full,odg_plus_geo,mppi
+      episode: barn
