@@ -35,6 +35,16 @@ class BEVGrid:
     origin_xy: tuple[float, float]
     floor: np.ndarray | None = None  # (rows, cols) bool: observed floor in this frame
     obstacle_raw: np.ndarray | None = None  # (rows, cols) bool: obstacle points before inflation
+    # this frame's own observation where floor/obstacle_raw also hold remembered cells
+    # (odg.mapping.obstacle_memory); None: floor/obstacle_raw are this frame's alone
+    seen_floor: np.ndarray | None = None
+    seen_obstacle: np.ndarray | None = None
+
+    def frame_layers(self) -> tuple[np.ndarray | None, np.ndarray | None]:
+        """(obstacle points, observed floor) of this frame alone, before inflation and memory."""
+        if self.seen_obstacle is not None:
+            return self.seen_obstacle, self.seen_floor
+        return self.obstacle_raw, self.floor
 
     def cell_centres(self) -> tuple[np.ndarray, np.ndarray]:
         """Body-frame (x, y) of every cell centre, each (rows, cols)."""

@@ -55,3 +55,38 @@ def bev_obstacle_cells(
     inside = (gr >= 0) & (gr < rows) & (gc >= 0) & (gc < cols)
     flat = np.unique(gr[inside] * cols + gc[inside])
     return flat // cols, flat % cols
+
+
+def _to_grid_cells(bev: BEVGrid, mask: np.ndarray, pose, grid: OccupancyGrid,
+                   max_range_m: float | None) -> tuple[np.ndarray, np.ndarray]:
+    """Unique (rows, cols) of ``grid`` under the centres of ``bev``'s ``mask`` cells seen from ``pose``."""
+    r, c = np.nonzero(mask)
+    res = bev.resolution
+    bx = bev.origin_xy[0] + (c + 0.5) * res
+    by = bev.origin_xy[1] + (r + 0.5) * res
+    if max_range_m is not None:
+        near = np.hypot(bx, by) <= max_range_m
+        bx, by = bx[near], by[near]
+    if len(bx) == 0:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    x, y, yaw = (float(v) for v in np.asarray(pose, dtype=np.float64)[:3])
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    gr, gc = grid.world_to_cell(np.stack([x + cy * bx - sy * by, y + sy * bx + cy * by], axis=-1))
+    rows, cols = grid.shape
+    inside = (gr >= 0) & (gr < rows) & (gc >= 0) & (gc < cols)
+    flat = np.unique(gr[inside] * cols + gc[inside])
+    return flat // cols, flat % cols
+
+
+def bev_seen_cells(bev: BEVGrid, pose, grid: OccupancyGrid, max_range_m: float | None = None):
+    """This frame's observation as cells of ``grid``: ``((rows, cols) of obstacle points,
+    (rows, cols) of observed floor)``, each BEV cell by its centre (no inflation to undo, no
+    memory: :meth:`BEVGrid.frame_layers`), so an obstacle is written at the size it was seen,
+    to within the half cell of each raster. BEV cells farther than ``max_range_m`` from the robot
+    centre are dropped."""
+    obstacle, floor = bev.frame_layers()
+    if obstacle is None or floor is None:
+        raise ValueError("the BEV carries no raw layers (floor, obstacle_raw); use odg.mapping.bev")
+    obstacle = np.asarray(obstacle, dtype=bool)
+    return (_to_grid_cells(bev, obstacle, pose, grid, max_range_m),
+            _to_grid_cells(bev, np.asarray(floor, dtype=bool) & ~obstacle, pose, grid, max_range_m))

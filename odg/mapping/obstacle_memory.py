@@ -75,4 +75,4 @@ class ObstacleMemory:
         floor = cur_floor | (mem_floor & ~seen)
         states = three_state(floor, obst, robot_radius + self.margin, bev.resolution)
         return BEVGrid(states=states, resolution=bev.resolution, origin_xy=bev.origin_xy, floor=floor,
-                       obstacle_raw=obst)
+                       obstacle_raw=obst, seen_floor=cur_floor, seen_obstacle=cur_obst)

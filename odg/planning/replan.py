@@ -11,9 +11,15 @@ returns None, so the paper's loop follows its one plan. The interface is :class:
 
 :class:`OnboardReplanner`:
 
-* every cycle, the BEV's obstacle cells (deflated to the observed points, see
-  :mod:`odg.mapping.bev_to_grid`) are moved into M's world frame with the odometry pose and
-  accumulated;
+* every cycle, the BEV's obstacle cells are moved into M's world frame with the odometry pose
+  and accumulated. ``marks="closing"`` (odg_replan, odg_plus, odg_plus_geo): the BEV's inflated
+  obstacles, deflated to the closing of the observed points (:mod:`odg.mapping.bev_to_grid`),
+  the remembered ones included, each BEV cell spread over the M cells it covers. Every frame's
+  half-cell jitter adds to the union, so a box is marked 0.15-0.25 m larger than seen on each
+  side facing the robot and a 0.6 m gap beside it closes (docs/safety.md counts it).
+  ``marks="seen"``: only this frame's obstacle points, each at its cell centre, and marks cleared
+  where the floor is seen again (Nav2's obstacle layer), so an obstacle is written at the size it
+  was seen and a person's trail does not stay;
 * progress is the arc length reached along the current plan (the waypoint tracker's monotone
   projection); a **stall** is ``stall_s`` seconds in which it grew by no more than
   ``min_progress_m``; **no heading** is a selector fallback in every cycle for ``no_heading_s``;
@@ -35,7 +41,7 @@ import numpy as np
 
 from odg.errors import OdgError, PlanningError
 from odg.mapping.bev import BEVGrid, inflation_kernel
-from odg.mapping.bev_to_grid import bev_obstacle_cells
+from odg.mapping.bev_to_grid import bev_obstacle_cells, bev_seen_cells
 from odg.mapping.grid import OCCUPIED, OccupancyGrid
 from odg.planning.segment import Segmentation
 from odg.planning.waypoints import ActiveWaypointTracker
@@ -66,6 +72,9 @@ class ReplanEvent:
             d["planned_path"] = self.segmentation.points.tolist()
             d["breakpoints"] = [int(b) for b in self.segmentation.breakpoints]
         return d
+
+
+MARKS = ("closing", "seen")
 
 
 class Replanner(Protocol):
@@ -123,6 +132,7 @@ class OnboardReplanner:
         *,
         robot_radius: float,
         bev_margin: float = 0.05,
+        marks: str = "closing",
     ) -> None:
         for name, v in (("stall_s", stall_s), ("no_heading_s", no_heading_s)):
             if not v > 0:
@@ -132,6 +142,8 @@ class OnboardReplanner:
                         ("robot_radius", robot_radius), ("bev_margin", bev_margin)):
             if not v >= 0:
                 raise OdgError(f"replanner.{name} must be >= 0, got {v}")
+        if marks not in MARKS:
+            raise OdgError(f"replanner.marks must be one of {', '.join(MARKS)}, got {marks!r}")
         if max_range_m is not None and not max_range_m > 0:
             raise OdgError(f"replanner.max_range_m must be > 0 (or null for the whole BEV), got {max_range_m}")
         self.stall_s = float(stall_s)
@@ -142,6 +154,7 @@ class OnboardReplanner:
         self.max_range_m = None if max_range_m is None else float(max_range_m)
         self.clear_start_m = float(clear_start_m)
         self.deflate_m = float(robot_radius) + float(bev_margin)  # the BEV's own inflation
+        self.marks = marks
         self.events: list[ReplanEvent] = []
         self._grid: OccupancyGrid | None = None
 
@@ -187,9 +200,25 @@ class OnboardReplanner:
 
     def mark(self, bev: BEVGrid, pose) -> int:
         """Accumulate the BEV's obstacle cells seen from ``pose``; returns how many cells it held."""
+        if self.marks == "seen":
+            return self._mark_seen(bev, pose)
         rows, cols = bev_obstacle_cells(bev, pose, self._grid, self.deflate_m, self.max_range_m)
         self._marks[rows, cols] = True
         return len(rows)
+
+    def _mark_seen(self, bev: BEVGrid, pose) -> int:
+        """``marks="seen"``: this frame's obstacle points at their cells, and clearing (Nav2's
+        obstacle layer) of marks where this frame sees floor, except within one cell of this
+        frame's own obstacle cells (the two rasters' half-cell jitter)."""
+        (orow, ocol), (frow, fcol) = bev_seen_cells(bev, pose, self._grid, self.max_range_m)
+        if len(frow):
+            near = np.zeros(self._marks.shape, dtype=np.uint8)
+            near[orow, ocol] = 1
+            near = cv2.dilate(near, np.ones((3, 3), np.uint8)).astype(bool)
+            keep = near[frow, fcol]
+            self._marks[frow[~keep], fcol[~keep]] = False
+        self._marks[orow, ocol] = True
+        return len(orow)
 
     def updated_grid(self) -> OccupancyGrid:
         """M with the accumulated onboard cells (dilated by ``mark_radius_m``) OCCUPIED."""

@@ -1,0 +1,21 @@
+# @package _global_
+# odg_plus_geo with the replanner writing onboard obstacles into M at the size they were seen
+# (beyond the paper; docs/safety.md): odg_plus_geo's memory, geodesic selector, turning execution
+# and replanner, but the replanner marks only each frame's own obstacle points at their cells and
+# clears marks where the floor is seen again (replanner.marks=seen), instead of the closing of
+# the remembered, inflated BEV (marks=closing), which grows a box by 0.15-0.25 m on each side the
+# robot sees and closes the near-side gap at a path corner. odg_plus_geo keeps its own row.
+defaults:
+  - override /guidance: direction
+  - override /selector: geodesic
+  - override /execution: selected_turn
+  - override /memory: rolling
+  - override /replanner: onboard
+method:
+  name: odg_safe
+mapper:
+  bev:
+    extent: [3.0, 3.0, 3.0]
+replanner:
+  marks: seen
+  mark_radius_m: 0.0   # each point at its cell; the planner's inflation by the robot radius closes 1-cell holes

@@ -1,0 +1,155 @@
+"""How the replanner writes onboard obstacles into M (``replanner.marks``, odg/planning/replan.py):
+``closing`` (odg_replan, odg_plus, odg_plus_geo) marks the remembered, inflated BEV deflated, and
+over many frames grows a seen face toward the robot; ``seen`` (odg_safe) marks each frame's own
+points at their cells and clears marks where the floor is seen again (docs/safety.md)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from odg.errors import OdgError
+from odg.mapping.bev import OBSTACLE, BEVGrid, three_state
+from odg.mapping.bev_to_grid import bev_seen_cells
+from odg.mapping.grid import FREE, OccupancyGrid
+from odg.mapping.obstacle_memory import ObstacleMemory
+from odg.planning.global_planner import plan_path
+from odg.planning.replan import OnboardReplanner
+from odg.planning.segment import segment_path
+
+RES = 0.05
+R = 0.17  # conf/robot/turtlebot4.yaml
+MARGIN = 0.05  # conf/mapper: bev.margin
+
+
+def _grid(w=6.0, h=4.0) -> OccupancyGrid:
+    return OccupancyGrid(np.full((int(round(h / RES)), int(round(w / RES))), FREE, np.int8), (0.0, 0.0), RES)
+
+
+def _frame(pose, face_x: float, y_span=(1.0, 3.0), extent=(3.0, 3.0, 3.0)) -> BEVGrid:
+    """The per-frame BEV (as odg.mapping.bev.traversability_bev builds it) of a robot at ``pose``
+    facing a wall face at world x = ``face_x`` over ``y_span``: obstacle points on the face, floor
+    seen up to it, nothing behind it."""
+    fwd, half, back = extent
+    rows, cols = int(round(2 * half / RES)), int(round((fwd + back) / RES))
+    origin = (-back, -half)
+    bx = origin[0] + (np.arange(cols) + 0.5) * RES
+    by = origin[1] + (np.arange(rows) + 0.5) * RES
+    BX, BY = np.meshgrid(bx, by)
+    x, y, yaw = pose
+    wx = x + math.cos(yaw) * BX - math.sin(yaw) * BY
+    wy = y + math.sin(yaw) * BX + math.cos(yaw) * BY
+    ahead = (BX > 0.3) & (np.hypot(BX, BY) < fwd) & (np.abs(np.arctan2(BY, BX)) < math.radians(35))
+    in_span = (wy >= y_span[0]) & (wy <= y_span[1])
+    obstacle = ahead & in_span & (np.abs(wx - face_x) < RES / 2)
+    floor = ahead & (wx < face_x - RES / 2)
+    return BEVGrid(three_state(floor, obstacle, R + MARGIN, RES), RES, origin, floor=floor, obstacle_raw=obstacle)
+
+
+def _approach(face_x=4.0, n=40, seed=0):
+    """Poses of a robot driving toward the face and weaving a little (odometry is exact)."""
+    rng = np.random.default_rng(seed)
+    xs = np.linspace(1.0, face_x - 0.8, n)
+    return [(float(x), 2.0 + 0.15 * math.sin(k / 3.0), float(rng.uniform(-0.3, 0.3))) for k, x in enumerate(xs)]
+
+
+def _replanner(grid, marks) -> OnboardReplanner:
+    seg = segment_path(np.array([[0.5, 2.0], [5.5, 2.0]]))
+    rp = OnboardReplanner(robot_radius=R, bev_margin=MARGIN, marks=marks,
+                          mark_radius_m=0.05 if marks == "closing" else 0.0)
+    rp.reset(grid, seg, (5.5, 2.0), lambda g, s, e, **k: plan_path(g, s, e, robot_radius=R, **k), segment_path)
+    return rp
+
+
+def _marked_x(rp) -> np.ndarray:
+    xy = rp.onboard_obstacles_xy()
+    return xy[:, 0]
+
+
+def test_seen_cells_are_this_frames_points_at_their_cells():
+    grid = _grid()
+    bev = _frame((1.0, 2.0, 0.0), face_x=3.0)
+    (orow, ocol), (frow, fcol) = bev_seen_cells(bev, (1.0, 2.0, 0.0), grid)
+    x = grid.cell_to_world(orow, ocol)[:, 0]
+    assert len(orow) > 10 and np.all(np.abs(x - 3.0) <= RES)  # on the face, to a cell
+    assert not set(zip(orow.tolist(), ocol.tolist())) & set(zip(frow.tolist(), fcol.tolist()))
+    assert grid.cell_to_world(frow, fcol)[:, 0].max() < 3.0
+
+
+def test_a_memory_bev_gives_its_frames_own_layers_not_the_remembered_cells():
+    mem = ObstacleMemory(memory_s=10.0, size_m=12.0)
+    mem.reset((1.0, 2.0, 0.0))
+    first = mem.update(_frame((1.0, 2.0, 0.0), face_x=3.0), (1.0, 2.0, 0.0), 0.0, R)
+    # turned away: this frame sees nothing of the face, the memory still holds it
+    away = (1.0, 2.0, math.pi)
+    later = mem.update(_frame(away, face_x=3.0), away, 0.25, R)
+    assert later.obstacle_raw.sum() == first.obstacle_raw.sum() > 0
+    obstacle, _ = later.frame_layers()
+    assert obstacle.sum() == 0
+    (orow, _), _ = bev_seen_cells(later, away, _grid())
+    assert len(orow) == 0
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_closing_marks_grow_a_face_toward_the_robot_and_seen_marks_keep_its_size(seed):
+    """The counted cause of the long detours (docs/safety.md): over an approach, ``closing``
+    marks reach 0.1 m or more in front of a seen face; ``seen`` marks stay within a cell of it."""
+    reach = {}
+    for marks in ("closing", "seen"):
+        grid = _grid()
+        rp = _replanner(grid, marks)
+        mem = ObstacleMemory(memory_s=10.0, size_m=12.0, margin=MARGIN)
+        mem.reset(_approach(seed=seed)[0])
+        for k, pose in enumerate(_approach(seed=seed)):
+            rp.mark(mem.update(_frame(pose, face_x=4.0), pose, 0.25 * k, R), pose)
+        marked = rp.updated_grid().grid != FREE
+        xs = grid.cell_to_world(*np.nonzero(marked))[:, 0]
+        reach[marks] = (4.0 - xs.min(), xs.max() - 4.0)  # in front of the face, behind it
+    assert reach["closing"][0] >= 0.1
+    assert reach["seen"][0] <= 1.5 * RES and reach["seen"][1] <= 1.5 * RES  # nothing behind was seen
+
+
+def test_seen_marks_are_cleared_where_the_floor_is_seen_again():
+    grid = _grid()
+    rp = _replanner(grid, "seen")
+    pose = (1.0, 2.0, 0.0)
+    rp.mark(_frame(pose, face_x=2.5), pose)  # something stood at x = 2.5 (a person) ...
+    assert len(_marked_x(rp)) > 10
+    rp.mark(_frame(pose, face_x=3.5), pose)  # ... and is gone: floor seen through to x = 3.5
+    x = _marked_x(rp)
+    assert len(x) > 10 and np.all(np.abs(x - 3.5) <= RES)
+
+
+def test_closing_marks_keep_what_was_seen():
+    grid = _grid()
+    rp = _replanner(grid, "closing")
+    pose = (1.0, 2.0, 0.0)
+    rp.mark(_frame(pose, face_x=2.5), pose)
+    rp.mark(_frame(pose, face_x=3.5), pose)
+    x = _marked_x(rp)
+    assert np.any(np.abs(x - 2.5) <= RES) and np.any(np.abs(x - 3.5) <= RES)
+
+
+def test_unknown_marks_mode_is_one_line():
+    with pytest.raises(OdgError, match="replanner.marks must be one of closing, seen, got 'blob'"):
+        OnboardReplanner(robot_radius=R, marks="blob")
+
+
+def test_odg_safe_is_odg_plus_geo_with_seen_marks():
+    from hydra import compose, initialize_config_dir
+    from omegaconf import OmegaConf
+
+    from conftest import ROOT
+    from odg.factory import build_parts
+
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        safe, geo = (compose("config", overrides=[f"method={m}"]) for m in ("odg_safe", "odg_plus_geo"))
+    a, b = (OmegaConf.to_container(c, resolve=False) for c in (safe, geo))
+    assert (a["replanner"].pop("marks"), a["replanner"].pop("mark_radius_m")) == ("seen", 0.0)
+    assert (b["replanner"].pop("marks", "closing"), b["replanner"].pop("mark_radius_m")) == ("closing", 0.05)
+    assert a["method"].pop("name") == "odg_safe" and b["method"].pop("name") == "odg_plus_geo"
+    assert a == b
+    rp = build_parts(safe).replanner
+    assert isinstance(rp, OnboardReplanner) and rp.marks == "seen" and rp.mark_radius_m == 0.0
