@@ -150,6 +150,27 @@ def test_odg_safe_is_odg_plus_geo_with_seen_marks():
     assert (a["replanner"].pop("marks"), a["replanner"].pop("mark_radius_m")) == ("seen", 0.0)
     assert (b["replanner"].pop("marks", "closing"), b["replanner"].pop("mark_radius_m")) == ("closing", 0.05)
     assert a["method"].pop("name") == "odg_safe" and b["method"].pop("name") == "odg_plus_geo"
+    assert a["memory"].pop("static_map") is True and "static_map" not in b["memory"]
     assert a == b
     rp = build_parts(safe).replanner
     assert isinstance(rp, OnboardReplanner) and rp.marks == "seen" and rp.mark_radius_m == 0.0
+
+
+@pytest.mark.parametrize("static_map", [False, True])
+def test_static_map_puts_the_overhead_obstacles_into_every_bev_and_floor_does_not_clear_them(static_map):
+    """A tabletop the overhead camera saw, with the floor under it seen by the onboard camera."""
+    from odg.mapping.grid import OCCUPIED
+
+    grid = _grid()
+    g = grid.grid.copy()
+    table = (slice(int(1.8 / RES), int(2.2 / RES)), slice(int(2.0 / RES), int(2.4 / RES)))  # y 1.8-2.2, x 2.0-2.4
+    g[table] = OCCUPIED
+    M = OccupancyGrid(g, grid.origin_xy, RES)
+    mem = ObstacleMemory(memory_s=10.0, size_m=12.0, margin=MARGIN, static_map=static_map)
+    pose = (1.0, 2.0, 0.0)
+    mem.reset(pose)
+    mem.set_map(M)
+    bev = mem.update(_frame(pose, face_x=3.5), pose, 0.0, R)  # floor seen through x = 2.0-2.4
+    centre = bev.lookup(np.array([[1.2, 0.0]]))[0]  # body (1.2, 0) = world (2.2, 2.0), the table's middle
+    assert centre == (OBSTACLE if static_map else 0)
+    assert bev.frame_layers()[0].sum() == _frame(pose, face_x=3.5).obstacle_raw.sum()  # the frame's own points only

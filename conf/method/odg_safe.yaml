@@ -4,7 +4,9 @@
 # and replanner, but the replanner marks only each frame's own obstacle points at their cells and
 # clears marks where the floor is seen again (replanner.marks=seen), instead of the closing of
 # the remembered, inflated BEV (marks=closing), which grows a box by 0.15-0.25 m on each side the
-# robot sees and closes the near-side gap at a path corner. odg_plus_geo keeps its own row.
+# robot sees and closes the near-side gap at a path corner; and the overhead map's obstacles in
+# every BEV (memory.static_map), so the selector does not steer under a tabletop the onboard
+# camera cannot see and the planner cannot plan from. odg_plus_geo keeps its own row.
 defaults:
   - override /guidance: direction
   - override /selector: geodesic
@@ -16,6 +18,8 @@ method:
 mapper:
   bev:
     extent: [3.0, 3.0, 3.0]
+memory:
+  static_map: true     # M's OCCUPIED cells are BEV obstacles too (Nav2's static layer)
 replanner:
   marks: seen
   mark_radius_m: 0.0   # each point at its cell; the planner's inflation by the robot radius closes 1-cell holes

@@ -245,7 +245,7 @@ def run_episode(
     perception, selector, controller, replanner = method.perception, method.selector, method.controller, method.replanner
     controller.reset(int(seed))
     selector.reset()
-    perception.reset(odo.pose)
+    perception.reset(odo.pose, scene.grid)
     replanner.reset(scene.grid, scene.segmentation, goal, scene.planner, scene.segmenter)
 
     traj, odom = [world.true_pose()], [odo.pose.copy()]

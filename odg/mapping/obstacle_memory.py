@@ -12,7 +12,12 @@ seconds:
 * remembered obstacle: last seen as obstacle within ``memory_s`` and not seen as floor since;
 * remembered floor: seen as floor within ``memory_s``;
 * the current frame wins where it observes a cell; remembered obstacles are then inflated by the
-  same ``robot_radius + margin`` as §3.3.2's BEV (:func:`odg.mapping.bev.three_state`).
+  same ``robot_radius + margin`` as §3.3.2's BEV (:func:`odg.mapping.bev.three_state`);
+* ``static_map`` (Nav2's static layer in the local costmap): the overhead map's OCCUPIED cells,
+  looked up at each BEV cell through the odometry pose, are obstacles too, and no floor seen
+  clears them. The onboard camera sees the floor under a table whose top the overhead camera
+  saw; without this layer a selector may steer under the tabletop, where the planner, which
+  plans on the overhead map, can no longer plan from.
 
 The memory grid is a fixed square of ``size_m`` centred at the start pose (observations beyond
 it are dropped), at the BEV's resolution. Pure numpy.
@@ -25,14 +30,22 @@ import math
 import numpy as np
 
 from odg.mapping.bev import BEVGrid, three_state
+from odg.mapping.grid import OCCUPIED, OccupancyGrid
 
 
 class ObstacleMemory:
-    def __init__(self, memory_s: float = 10.0, size_m: float = 30.0, margin: float = 0.05) -> None:
+    def __init__(self, memory_s: float = 10.0, size_m: float = 30.0, margin: float = 0.05,
+                 static_map: bool = False) -> None:
         if not memory_s > 0 or not size_m > 0:
             raise ValueError(f"memory_s and size_m must be > 0, got {memory_s}, {size_m}")
         self.memory_s, self.size_m, self.margin = float(memory_s), float(size_m), float(margin)
+        self.static_map = bool(static_map)
         self._obst_t = self._free_t = None
+        self._static: OccupancyGrid | None = None
+
+    def set_map(self, grid: OccupancyGrid | None) -> None:
+        """The overhead map M whose OCCUPIED cells ``static_map`` writes into every BEV."""
+        self._static = grid
 
     def reset(self, start_pose, resolution: float = 0.05) -> None:
         self.resolution = float(resolution)
@@ -73,6 +86,19 @@ class ObstacleMemory:
         seen = cur_obst | cur_floor
         obst = cur_obst | (mem_obst & ~seen)
         floor = cur_floor | (mem_floor & ~seen)
+        if self.static_map and self._static is not None:
+            obst = obst | self._static_cells(bx, by, pose)
         states = three_state(floor, obst, robot_radius + self.margin, bev.resolution)
         return BEVGrid(states=states, resolution=bev.resolution, origin_xy=bev.origin_xy, floor=floor,
                        obstacle_raw=obst, seen_floor=cur_floor, seen_obstacle=cur_obst)
+
+    def _static_cells(self, bx: np.ndarray, by: np.ndarray, pose) -> np.ndarray:
+        """BEV cells (body-frame centres ``bx, by``) whose world point is OCCUPIED in M."""
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        world = np.stack([pose[0] + c * bx - s * by, pose[1] + s * bx + c * by], axis=-1)
+        grid = self._static
+        row, col = grid.world_to_cell(world)
+        inside = (row >= 0) & (row < grid.shape[0]) & (col >= 0) & (col < grid.shape[1])
+        out = np.zeros(row.shape, dtype=bool)
+        out[inside] = grid.grid[row[inside], col[inside]] == OCCUPIED
+        return out

@@ -15,14 +15,16 @@ from typing import Callable, Protocol
 import numpy as np
 
 from odg.mapping.bev import BEVGrid, traversability_bev
+from odg.mapping.grid import OccupancyGrid
 from odg.mapping.obstacle_memory import ObstacleMemory
 
 
 class Perception(Protocol):
-    """``update(depth_frame, pose, t_s)`` once per control cycle -> the BEV the other stages
-    read, or None for a method that reads none."""
+    """``reset(start_pose, grid)`` once per episode (``grid``: the overhead map M);
+    ``update(depth_frame, pose, t_s)`` once per control cycle -> the BEV the other stages read,
+    or None for a method that reads none."""
 
-    def reset(self, start_pose: np.ndarray) -> None:
+    def reset(self, start_pose: np.ndarray, grid: OccupancyGrid | None = None) -> None:
         ...
 
     def update(self, depth, pose: np.ndarray, t_s: float) -> BEVGrid | None:
@@ -32,7 +34,7 @@ class Perception(Protocol):
 class NoPerception:
     """No BEV (the method's stages read none): the depth frame is not processed."""
 
-    def reset(self, start_pose: np.ndarray) -> None:
+    def reset(self, start_pose: np.ndarray, grid: OccupancyGrid | None = None) -> None:
         pass
 
     def update(self, depth, pose: np.ndarray, t_s: float) -> None:
@@ -46,7 +48,7 @@ class PerFrameBev:
     def __init__(self, robot_radius: float, bev: Callable = traversability_bev) -> None:
         self.bev, self.robot_radius = bev, float(robot_radius)
 
-    def reset(self, start_pose: np.ndarray) -> None:
+    def reset(self, start_pose: np.ndarray, grid: OccupancyGrid | None = None) -> None:
         pass
 
     def update(self, depth, pose: np.ndarray, t_s: float) -> BEVGrid:
@@ -60,8 +62,9 @@ class BevWithMemory(PerFrameBev):
         super().__init__(robot_radius, bev)
         self.memory = memory
 
-    def reset(self, start_pose: np.ndarray) -> None:
+    def reset(self, start_pose: np.ndarray, grid: OccupancyGrid | None = None) -> None:
         self.memory.reset(start_pose)
+        self.memory.set_map(grid)
 
     def update(self, depth, pose: np.ndarray, t_s: float) -> BEVGrid:
         return self.memory.update(super().update(depth, pose, t_s), pose, t_s, self.robot_radius)

@@ -84,6 +84,13 @@ class RandomObstacles:
     size_range: tuple[float, float] = (0.3, 0.5)
     height_range: tuple[float, float] = (0.4, 0.8)
     lateral_offset: float = 0.1
+    # "route": centred at a uniform 30-70 % of a route's length (the paper's post-map obstacles);
+    # "corner": at an interior corner of the route (its Douglas-Peucker breakpoints), where a
+    # detour must choose a side; a route without one falls back to "route"
+    placement: str = "route"
+
+
+PLACEMENTS = ("route", "corner")
 
 
 @dataclass(frozen=True)
@@ -315,7 +322,11 @@ def parse_layout(node: Mapping, source: str = "<layout>") -> Layout:
         size_range=ctx.vec(rnode.get("size_range", rdef.size_range), 2, "post_map_obstacles.random.size_range", positive=True),
         height_range=ctx.vec(rnode.get("height_range", rdef.height_range), 2, "post_map_obstacles.random.height_range", positive=True),
         lateral_offset=ctx.number(rnode.get("lateral_offset", rdef.lateral_offset), "post_map_obstacles.random.lateral_offset", nonneg=True),
+        placement=str(rnode.get("placement", rdef.placement)),
     )
+    if random.placement not in PLACEMENTS:
+        raise ctx.fail("post_map_obstacles.random.placement",
+                       f"expected one of {', '.join(PLACEMENTS)}, got {random.placement!r}")
     reseed = pm.get("reseed_per_episode", False) if isinstance(pm, Mapping) else False
     if not isinstance(reseed, bool):
         raise LayoutError(f"{source}: post_map_obstacles.reseed_per_episode must be true or false, got {reseed!r}")

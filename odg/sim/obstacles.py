@@ -14,6 +14,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from odg.errors import LayoutError
+from odg.planning.segment import rdp_indices
 from odg.sim.layout import Layout, Obstacle, point_obstacle_distance
 
 PALETTE = ((0.85, 0.2, 0.2), (0.9, 0.6, 0.1), (0.6, 0.2, 0.7), (0.1, 0.6, 0.7))
@@ -36,6 +37,13 @@ def point_at_fraction(path: np.ndarray, u: float, tangent_window_m: float = 0.0)
     return path[i] + t * seg[i], tan / max(float(np.linalg.norm(tan)), 1e-12)
 
 
+def route_corners(route: np.ndarray) -> np.ndarray:
+    """The interior corners (K, 2) of a planned route: its Douglas-Peucker breakpoints (the
+    segmenter's default tolerance, conf/segmenter/rdp.yaml) other than the start and the goal."""
+    idx = rdp_indices(np.asarray(route, dtype=np.float64))
+    return np.asarray(route, dtype=np.float64)[idx[1:-1]].reshape(-1, 2)
+
+
 def place_random_obstacles(
     layout: Layout,
     planned_paths: Sequence[np.ndarray],
@@ -54,7 +62,10 @@ def place_random_obstacles(
         for _ in range(max_tries):
             size = float(rng.uniform(*spec.size_range))
             height = float(rng.uniform(*spec.height_range))
-            if spec.near_path:
+            if spec.near_path and spec.placement == "corner" and len(corners := route_corners(route)):
+                c = corners[int(rng.integers(len(corners)))]
+                c = c + rng.normal(0.0, spec.lateral_offset, size=2)
+            elif spec.near_path:
                 c, tangent = point_at_fraction(route, float(rng.uniform(0.3, 0.7)))
                 normal = np.array([-tangent[1], tangent[0]])
                 c = c + normal * rng.normal(0.0, spec.lateral_offset)

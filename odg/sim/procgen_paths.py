@@ -42,7 +42,7 @@ from odg.mapping.grid import OccupancyGrid
 from odg.planning.global_planner import inflated_costmap, plan_path, shortest_path_length
 from odg.planning.segment import DEFAULT_EPSILON, segment_path
 from odg.sim.groundtruth import scene_grid
-from odg.sim.layout import ROBOT_RADIUS, Layout, Obstacle, PathSpec, PostMapObstacles, RandomObstacles
+from odg.sim.layout import ROBOT_RADIUS, Layout, Obstacle, PathSpec, PLACEMENTS, PostMapObstacles, RandomObstacles
 from odg.sim.obstacles import place_random_obstacles
 from odg.sim.procgen import SEED_OFFSETS, generate_office
 
@@ -251,7 +251,8 @@ def _find_pairs(scene: _Scene, rng: np.random.Generator) -> list[ProcgenPath] | 
     return [found[k] for k in (1, 2, 3)]
 
 
-def _place_post_map(scene: _Scene, layout: Layout, rng: np.random.Generator, count_range) -> tuple[Layout, list[Obstacle]] | None:
+def _place_post_map(scene: _Scene, layout: Layout, rng: np.random.Generator, count_range,
+                    placement: str = "route") -> tuple[Layout, list[Obstacle]] | None:
     """``layout`` with a post-map spec whose placement (as the episode does it) succeeds."""
     rules = scene.rules
     lo, hi = int(count_range[0]), int(count_range[1])
@@ -264,7 +265,7 @@ def _place_post_map(scene: _Scene, layout: Layout, rng: np.random.Generator, cou
     for _ in range(rules.post_map_tries):
         spec = RandomObstacles(count=count, seed=int(rng.integers(2**31 - 1)), near_path=True,
                                min_clearance_to_start_goal=0.8, size_range=(0.35, 0.5),
-                               height_range=(0.4, 0.8), lateral_offset=0.08)
+                               height_range=(0.4, 0.8), lateral_offset=0.08, placement=placement)
         candidate = replace(layout, post_map_obstacles=PostMapObstacles(random=spec))
         try:
             return candidate, place_random_obstacles(candidate, planned, all_reachable)
@@ -275,16 +276,21 @@ def _place_post_map(scene: _Scene, layout: Layout, rng: np.random.Generator, cou
 
 @lru_cache(maxsize=64)
 def build_procgen(seed: int, post_map_count: tuple[int, int] = (1, 3), rules: PathRules = PathRules(),
-                  split: str = "eval") -> ProcgenEnv:
+                  split: str = "eval", post_map_placement: str = "route") -> ProcgenEnv:
     """The benchmark environment of ``seed`` with everything the generator checked.
 
     ``split`` is ``eval`` (the offices the tables report) or ``val`` (the disjoint range on which
     parameters are chosen). If the office of ``seed`` admits no pair of some kind (rare: a very
     cluttered or empty room), the next office of a derived seed chain is tried, inside the same
-    range.
+    range. ``post_map_placement`` (:class:`~odg.sim.layout.RandomObstacles`): ``route`` (the
+    benchmark's) or ``corner`` (each obstacle at a corner of its route: the val offices on which
+    a detour's side is chosen).
     """
     if split not in ("eval", "val"):
         raise LayoutError(f"env.split must be 'eval' or 'val', got {split!r}")
+    if post_map_placement not in PLACEMENTS:
+        raise LayoutError(f"env.generator.post_map_placement must be one of {', '.join(PLACEMENTS)}, "
+                          f"got {post_map_placement!r}")
     seed = check_seed(seed)
     lo, hi = (int(v) for v in post_map_count)
     if not 0 <= lo <= hi:
@@ -300,7 +306,7 @@ def build_procgen(seed: int, post_map_count: tuple[int, int] = (1, 3), rules: Pa
         if pairs is not None:
             layout = replace(office, name=f"{prefix}_{seed}", source=f"{prefix}(seed={seed})",
                              paths=tuple(PathSpec(start=p.start, goal=p.goal) for p in pairs))
-            placed = _place_post_map(scene, layout, rng, (lo, hi)) if hi > 0 else (layout, [])
+            placed = _place_post_map(scene, layout, rng, (lo, hi), post_map_placement) if hi > 0 else (layout, [])
             if placed is not None:
                 layout, post = placed
                 return ProcgenEnv(layout, tuple(pairs), tuple(post), office_seed, time.perf_counter() - t0)
@@ -308,9 +314,10 @@ def build_procgen(seed: int, post_map_count: tuple[int, int] = (1, 3), rules: Pa
     raise LayoutError(f"procgen(seed={seed}): no office with a pair of every path kind after 20 offices")
 
 
-def procgen_layout(seed, post_map_count=(1, 3), split: str = "eval") -> Layout:
+def procgen_layout(seed, post_map_count=(1, 3), split: str = "eval", post_map_placement: str = "route") -> Layout:
     """Hydra ``env.generator`` target: the validated :class:`Layout` of benchmark ``seed``."""
     seed = check_seed(seed)
     if isinstance(post_map_count, (str, bytes)) or len(post_map_count) != 2:
         raise LayoutError(f"post_map_count must be [lo, hi], got {post_map_count!r}")
-    return build_procgen(seed, (int(post_map_count[0]), int(post_map_count[1])), split=str(split)).layout
+    return build_procgen(seed, (int(post_map_count[0]), int(post_map_count[1])), split=str(split),
+                         post_map_placement=str(post_map_placement)).layout
