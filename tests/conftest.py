@@ -54,7 +54,7 @@ def tiny_checkpoint(tmp_path_factory) -> Path:
 def tiny_multirun(tiny_conf_dir, tiny_checkpoint, tmp_path_factory):
     """One real multirun through ``python run.py -m`` (in this process: :func:`run_main`), shared by
     the tests that read a finished sweep (resume, results.csv, progress lines and status files):
-    methods nomad and odg_full on the tiny layout, 0.5 s each. ``.dir`` the sweep dir, ``.result``
+    methods nomad and odg_full on the tiny layout, 0.5 s each, in batches of one job. ``.dir`` the sweep dir, ``.result``
     the CompletedProcess, ``.common`` the overrides besides the method and the sweep dir. Read it;
     a test that writes into a sweep copies it first."""
     from types import SimpleNamespace
@@ -62,7 +62,10 @@ def tiny_multirun(tiny_conf_dir, tiny_checkpoint, tmp_path_factory):
     sweep = tmp_path_factory.mktemp("tiny_multirun") / "sweep"
     common = [f"hydra.searchpath=[file://{tiny_conf_dir}]", "env=tiny", f"policy.checkpoint={tiny_checkpoint}",
               "episode.time_budget_s=0.5"]
-    r = run_main(["run.py", "-m", *common, "method=nomad,odg_full", f"hydra.sweep.dir={sweep}"])
+    # one job per batch, as the big sweeps run (conf/sweep/barn.yaml): progress, results.csv and
+    # resume are those of the whole sweep, not of its last batch
+    r = run_main(["run.py", "-m", *common, "method=nomad,odg_full", f"hydra.sweep.dir={sweep}",
+                  "hydra.sweeper.max_batch_size=1"])
     return SimpleNamespace(dir=sweep, result=r, common=common)
 
 

@@ -17,6 +17,10 @@
 sweep_name: barn
 hydra:
   sweeper:
+    # Hydra's basic sweeper composes (validates) every job of a batch before the first runs:
+    # ~0.4 s each, 16 min for all 2,400 here; batches of 100 start within a minute, at a tail
+    # of at most one episode per batch while the other worker waits
+    max_batch_size: 100
     params:
       env: barn,barn_unmapped
       robot: turtlebot4,jackal
