@@ -79,6 +79,32 @@ def git_commit() -> str | None:
     return git("rev-parse", "--short", "HEAD") or None
 
 
+#: the /proc/cpuinfo flags that decide which float kernels ATen and oneDNN dispatch to
+ISA_FLAGS = ("avx2", "fma", "avx512f", "avx512_vnni", "avx512_bf16", "avx512_fp16", "amx_tile", "amx_bf16")
+
+
+def cpu_isa() -> dict[str, Any]:
+    """The CPU's instruction set as the policy's kernels see it: ATen's dispatch capability
+    (``torch.backends.cpu.get_cpu_capability()``: DEFAULT, AVX2, AVX512) and the relevant
+    /proc/cpuinfo flags (None where not Linux)."""
+    try:
+        import torch
+
+        capability = torch.backends.cpu.get_cpu_capability()
+    except Exception:  # noqa: BLE001 - a machine without torch still gets its flags
+        capability = None
+    flags = None
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("flags"):
+                have = set(line.split(":", 1)[1].split())
+                flags = [f for f in ISA_FLAGS if f in have]
+                break
+    except OSError:
+        pass
+    return {"aten_cpu_capability": capability, "isa_flags": flags}
+
+
 def machine() -> dict[str, Any]:
     """What ran the benchmark: CPU, core counts, OS, Python and the numeric libraries' versions."""
     try:
@@ -95,6 +121,7 @@ def machine() -> dict[str, Any]:
         "python": platform.python_version(),
         "torch": package_version("torch"),
         "numpy": package_version("numpy"),
+        **cpu_isa(),
     }
 
 

@@ -1,15 +1,18 @@
 """Whole-protocol wall time: the paper's 72 episodes with the joblib launcher at 1 and 2 workers.
 
     python benchmarks/bench_protocol.py [--workers 1,2] [--no-scaling] [--out benchmarks/out/protocol]
-                                        [--reference docs/results/archive/v1/paper/results.csv]
+                                        [--reference docs/results/paper/records.jsonl.gz]
                                         [--json PATH | --update-tracked] [-- extra run.py overrides]
 
 Each worker count runs ``python run.py -m +sweep=paper hydra/launcher=joblib
 hydra.launcher.n_jobs=N`` into a fresh sweep dir (exactly what a user runs, trajectory plots
 included) and reports wall time, episodes per minute and parallel efficiency
-``T(1) / (N * T(N))``. The results of every run are compared with ``--reference`` (the paper
-protocol's ``results.csv`` from before this work): per metric column, how many of the 72
-episodes are identical and the largest difference.
+``T(1) / (N * T(N))``. The records of every run are compared with ``--reference``: the current
+archive of the paper protocol (``docs/results/paper/records.jsonl.gz``, the shipped policy) by
+default, or any ``results.csv`` or records archive: per metric column, how many of the 72
+episodes are identical and the largest difference. The archive was made on one machine; another
+CPU may differ in the last bits of the policy's float kernels, which the closed loop amplifies
+(docs/performance.md).
 
 Then, unless ``--no-scaling``, how the cost of one episode grows with the policy's number of
 samples (1, 8, 32) and the onboard camera resolution (96x96, 160x120, 320x240): the same
@@ -39,6 +42,8 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from _results import add_json_argument, check_writable, write_results  # noqa: E402
 
+#: the paper protocol's current archive (the shipped policy; docs/results/README.md)
+DEFAULT_REFERENCE = ROOT / "docs" / "results" / "paper" / "records.jsonl.gz"
 METRICS = ["success", "closeness_m", "collided", "collisions", "spl", "path_length_m", "steps"]
 
 
@@ -62,17 +67,30 @@ def run_protocol(workers: int, out: Path, extra: list[str]) -> tuple[float, int]
     return wall, n
 
 
-def compare(results_csv: Path, reference: Path) -> dict | None:
-    """Print (and return) how many episodes match ``reference`` per metric column; None without one."""
-    import numpy as np
+def _frame(path: Path):
+    """The metric table of a ``results.csv``, a records archive (``*.jsonl.gz``) or a sweep dir."""
     import pandas as pd
+
+    from odg.analysis.archive import collect_records, load_archive
+
+    if path.is_dir():
+        return pd.DataFrame(collect_records(path))
+    if path.name.endswith(".jsonl.gz"):
+        return pd.DataFrame(load_archive(path))
+    return pd.read_csv(path)
+
+
+def compare(new_results: Path, reference: Path) -> dict | None:
+    """Print (and return) how many episodes of ``new_results`` (a sweep dir, a ``results.csv``
+    or an archive) match ``reference`` per metric column; None without a reference."""
+    import numpy as np
 
     if not reference.exists():
         print(f"  (no reference {reference}: comparison skipped)")
         return None
     key = ["method", "env", "path", "seed"]
-    new = pd.read_csv(results_csv).set_index(key).sort_index()
-    ref = pd.read_csv(reference).set_index(key).sort_index()
+    new = _frame(new_results).set_index(key).sort_index()
+    ref = _frame(reference).set_index(key).sort_index()
     common = new.index.intersection(ref.index)
     shown = reference.relative_to(ROOT) if reference.is_relative_to(ROOT) else reference
     print(f"  vs {shown}: {len(common)} common episodes")
@@ -139,7 +157,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", default="1,2")
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "out" / "protocol")
-    ap.add_argument("--reference", type=Path, default=ROOT / "docs" / "results" / "archive" / "v1" / "paper" / "results.csv")
+    ap.add_argument("--reference", type=Path, default=DEFAULT_REFERENCE)
     ap.add_argument("--no-scaling", action="store_true")
     add_json_argument(ap, __file__)
     a = ap.parse_args(argv)
@@ -150,7 +168,7 @@ def main(argv=None) -> int:
     walls, counts, comparisons = {}, {}, {}
     for n in workers:
         walls[n], counts[n] = run_protocol(n, a.out, extra)
-        comparisons[n] = compare(a.out / f"workers{n}" / "results.csv", a.reference.resolve())
+        comparisons[n] = compare(a.out / f"workers{n}", a.reference.resolve())
     n_max = max(workers)
     t1 = walls.get(1)
     print("\n  workers  wall_s  episodes/min  efficiency")

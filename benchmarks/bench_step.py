@@ -16,8 +16,11 @@ rounding: relative 1e-5, plus 1e-4 absolute when guided; all within a relative 1
 official replica, whose own batched encoder differs from per-frame encoding at that level). Medians over ``--repeats`` rounds; ratios are medians of per-round ratios. The
 simulator's own stages (onboard render, physics) are timed on the noobs office for completeness.
 
-Last line, for scripts: ``ratio cycle/official=<x> guidance_overhead=<y>`` (default engine,
-full-size model). Every printed figure also goes to ``--json`` (``benchmarks/_results.py``):
+First line: the CPU, ATen's dispatch capability and the instruction-set flags that decide the
+float kernels (the figures differ by CPU). The headline is the shipped checkpoint's ratio, the
+one users run, beside the full-size model's. Last line, for scripts:
+``ratio cycle/official=<x> guidance_overhead=<y> sim_ratio=<z>`` (default engine; x, y: full-size
+model, z: the shipped checkpoint). Every printed figure also goes to ``--json`` (``benchmarks/_results.py``):
 ``figures.simulator`` (render, physics), ``figures.models.{full,sim}`` (official step, BEV +
 selection, PD, and per engine: encode, sampling, cycle, ratio, guidance overhead, max |diff|) and
 ``figures.summary`` (the last two lines).
@@ -26,6 +29,7 @@ selection, PD, and per engine: encode, sampling, cycle, ratio, guidance overhead
 from __future__ import annotations
 
 import argparse
+import platform
 import sys
 import time
 from pathlib import Path
@@ -37,7 +41,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from _results import add_json_argument, check_writable, write_results  # noqa: E402
+from _results import add_json_argument, check_writable, cpu_isa, write_results  # noqa: E402
+from odg.eval.provenance import cpu_model  # noqa: E402
 
 from odg.config import policy_checkpoint  # noqa: E402
 from odg.control.pd import pd_control  # noqa: E402
@@ -254,6 +259,9 @@ def main(argv=None) -> int:
     torch.set_num_threads(a.threads)
     rng = np.random.default_rng(0)
     frames = [rng.integers(0, 255, (120, 160, 3), dtype=np.uint8) for _ in range(8)]
+    isa = cpu_isa()
+    print(f"CPU {cpu_model() or platform.processor() or '?'} (ATen {isa['aten_cpu_capability']}; "
+          f"{' '.join(isa['isa_flags'] or []) or 'flags unknown'})")
     print(f"torch {torch.__version__}, {torch.get_num_threads()} thread(s), {a.repeats} repeats")
     scene = _Scene()
     try:
@@ -270,9 +278,12 @@ def main(argv=None) -> int:
             _profile(full_model, frames)
     finally:
         scene.world.close()
-    d = full[DEFAULT_ENGINE]
-    print(f"\nsim checkpoint ({DEFAULT_ENGINE}): cycle/official = {sim[DEFAULT_ENGINE]['ratio']:.3f}")
-    print(f"ratio cycle/official={d['ratio']:.3f} guidance_overhead={d['guidance_overhead']:.3f}")
+    d, s = full[DEFAULT_ENGINE], sim[DEFAULT_ENGINE]
+    print(f"\nheadline, the shipped checkpoint (what users run), {DEFAULT_ENGINE} engine: "
+          f"cycle/official = {s['ratio']:.3f} (guidance overhead {s['guidance_overhead']:.3f}); "
+          f"full-size random weights: {d['ratio']:.3f}")
+    print(f"ratio cycle/official={d['ratio']:.3f} guidance_overhead={d['guidance_overhead']:.3f} "
+          f"sim_ratio={s['ratio']:.3f}")
     write_results(a.json, __file__, {
         "torch_version": torch.__version__,
         "threads": torch.get_num_threads(),
