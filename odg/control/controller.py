@@ -108,6 +108,9 @@ class GuidedPolicy:
             v, w = pd_control(wp, dt=inputs.dt, max_v=self.max_v, max_w=self.max_w)
             if turn:
                 v, w = 0.0, math.copysign(self.max_w, wp[1])
+            movers = None if inputs.bev is None else inputs.bev.movers_xy
+            if self.execution.yields(inputs.selection.fallback, movers):
+                v, w = 0.0, 0.0  # wait for the person to pass (execution.yield_m)
         return Command(v, w, int(k), wp, out.positions_m)
 
 

@@ -13,7 +13,10 @@ PD controller, which tracks a *waypoint* (waypoint ``waypoint_index`` of one sam
   controller steers where the selector chose; when it did not deviate the sample's own waypoint
   is tracked, so the policy's reactive shape is kept on a clear path;
 * ``turn_in_place_deg``: if set, a waypoint more than this many degrees off the robot's
-  heading is turned towards on the spot (v = 0) before driving on.
+  heading is turned towards on the spot (v = 0) before driving on;
+* ``yield_m``: if set, the robot waits (v = w = 0) while the selector finds no admissible heading
+  and a tracked mover (:mod:`odg.mapping.mover_tracking`) is within this distance: it lets a
+  person pass instead of taking Eq. 7's fallback ray past them.
 """
 
 from __future__ import annotations
@@ -34,12 +37,21 @@ class Execution:
     sample: str = "first"
     heading: str = "sample"
     turn_in_place_deg: float | None = None
+    yield_m: float | None = None
 
     def __post_init__(self):
         if self.sample not in SAMPLE_RULES:
             raise OdgError(f"execution.sample must be one of {', '.join(SAMPLE_RULES)}, got {self.sample!r}")
         if self.heading not in HEADING_RULES:
             raise OdgError(f"execution.heading must be one of {', '.join(HEADING_RULES)}, got {self.heading!r}")
+        if self.yield_m is not None and not self.yield_m > 0:
+            raise OdgError(f"execution.yield_m must be > 0 (or null), got {self.yield_m}")
+
+    def yields(self, fallback: bool, movers_xy) -> bool:
+        """Wait this cycle: no admissible heading and a tracked mover within ``yield_m``."""
+        if self.yield_m is None or not fallback or movers_xy is None or len(movers_xy) == 0:
+            return False
+        return bool(np.hypot(*np.asarray(movers_xy, dtype=np.float64).T).min() <= self.yield_m)
 
     def choose(self, positions_m: np.ndarray, direction: np.ndarray, waypoint_index: int) -> int:
         """Index of the executed sample: 0 as NoMaD's explore, or the one whose chosen waypoint is

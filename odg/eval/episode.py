@@ -287,6 +287,8 @@ def run_episode(
         log["direction"].append(np.asarray(sel.direction).tolist())
         log["phi_deg"].append(None if sel.passthrough else float(sel.phi_deg))
         log["fallback"].append(bool(sel.fallback))
+        if grid is not None and grid.movers_xy is not None:  # a perception that tracks movers
+            log["movers"].append(np.round(grid.movers_xy, 3).tolist())
         log["sample"].append(cmd.sample)
         log["waypoint"].append(cmd.waypoint.tolist())
         log["cmd"].append([cmd.v, cmd.w])

@@ -39,6 +39,8 @@ class BEVGrid:
     # (odg.mapping.obstacle_memory); None: floor/obstacle_raw are this frame's alone
     seen_floor: np.ndarray | None = None
     seen_obstacle: np.ndarray | None = None
+    # body-frame positions (K, 2) of the movers a tracker confirmed (None: no tracking)
+    movers_xy: np.ndarray | None = None
 
     def frame_layers(self) -> tuple[np.ndarray | None, np.ndarray | None]:
         """(obstacle points, observed floor) of this frame alone, before inflation and memory."""

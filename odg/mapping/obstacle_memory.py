@@ -17,35 +17,49 @@ seconds:
   looked up at each BEV cell through the odometry pose, are obstacles too, and no floor seen
   clears them. The onboard camera sees the floor under a table whose top the overhead camera
   saw; without this layer a selector may steer under the tabletop, where the planner, which
-  plans on the overhead map, can no longer plan from.
+  plans on the overhead map, can no longer plan from;
+* ``movers`` (:mod:`odg.mapping.mover_tracking`): obstacle points where the floor was seen within
+  the tracker's ``floor_window_s`` are dynamic; they are clustered and tracked, and the discs a
+  confirmed mover will sweep over the tracker's horizon at constant velocity are obstacles in the
+  BEV. ``tracks`` holds the live tracks, ``dynamic_xy`` this frame's dynamic points.
 
 The memory grid is a fixed square of ``size_m`` centred at the start pose (observations beyond
-it are dropped), at the BEV's resolution. Pure numpy.
+it are dropped), at the BEV's resolution. Numpy, and OpenCV for the one dilation of M.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
+import cv2
 import numpy as np
 
 from odg.mapping.bev import BEVGrid, three_state
 from odg.mapping.grid import OCCUPIED, OccupancyGrid
+from odg.mapping.mover_tracking import MoverTracker, Track
 
 
 class ObstacleMemory:
     def __init__(self, memory_s: float = 10.0, size_m: float = 30.0, margin: float = 0.05,
-                 static_map: bool = False) -> None:
+                 static_map: bool = False, movers: Mapping | MoverTracker | None = None) -> None:
         if not memory_s > 0 or not size_m > 0:
             raise ValueError(f"memory_s and size_m must be > 0, got {memory_s}, {size_m}")
         self.memory_s, self.size_m, self.margin = float(memory_s), float(size_m), float(margin)
         self.static_map = bool(static_map)
+        if movers is not None and not isinstance(movers, MoverTracker):
+            movers = MoverTracker(**dict(movers))
+        self.movers: MoverTracker | None = movers
+        self.dynamic_xy = np.zeros((0, 2))
         self._obst_t = self._free_t = None
         self._static: OccupancyGrid | None = None
+        self._static_near: np.ndarray | None = None
 
     def set_map(self, grid: OccupancyGrid | None) -> None:
-        """The overhead map M whose OCCUPIED cells ``static_map`` writes into every BEV."""
+        """The overhead map M: ``static_map`` writes its OCCUPIED cells into every BEV, and the
+        mover detection ignores dynamic points next to them."""
         self._static = grid
+        self._static_near: np.ndarray | None = None
 
     def reset(self, start_pose, resolution: float = 0.05) -> None:
         self.resolution = float(resolution)
@@ -54,6 +68,9 @@ class ObstacleMemory:
         self._origin = np.asarray(start_pose[:2], dtype=np.float64) - n * self.resolution / 2
         self._obst_t = np.full((n, n), -np.inf, dtype=np.float64)
         self._free_t = np.full((n, n), -np.inf, dtype=np.float64)
+        if self.movers is not None:
+            self.movers.reset()
+        self.dynamic_xy = np.zeros((0, 2))
 
     def _index(self, bx: np.ndarray, by: np.ndarray, pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         c, s = math.cos(pose[2]), math.sin(pose[2])
@@ -75,6 +92,8 @@ class ObstacleMemory:
         row, col, ok = self._index(bx, by, pose)
         cur_obst, cur_floor = bev.obstacle_raw, bev.floor & ~bev.obstacle_raw
         m = ok & cur_obst
+        if self.movers is not None:
+            self._track(row[m], col[m], t_s)
         self._obst_t[row[m], col[m]] = t_s
         m = ok & cur_floor
         self._free_t[row[m], col[m]] = t_s  # clearing: the floor is seen there now
@@ -88,9 +107,12 @@ class ObstacleMemory:
         floor = cur_floor | (mem_floor & ~seen)
         if self.static_map and self._static is not None:
             obst = obst | self._static_cells(bx, by, pose)
+        if self.movers is not None:
+            obst = obst | self._predicted_cells(bx, by, pose, t_s)
         states = three_state(floor, obst, robot_radius + self.margin, bev.resolution)
         return BEVGrid(states=states, resolution=bev.resolution, origin_xy=bev.origin_xy, floor=floor,
-                       obstacle_raw=obst, seen_floor=cur_floor, seen_obstacle=cur_obst)
+                       obstacle_raw=obst, seen_floor=cur_floor, seen_obstacle=cur_obst,
+                       movers_xy=None if self.movers is None else self._movers_body(pose, t_s))
 
     def _static_cells(self, bx: np.ndarray, by: np.ndarray, pose) -> np.ndarray:
         """BEV cells (body-frame centres ``bx, by``) whose world point is OCCUPIED in M."""
@@ -102,3 +124,50 @@ class ObstacleMemory:
         out = np.zeros(row.shape, dtype=bool)
         out[inside] = grid.grid[row[inside], col[inside]] == OCCUPIED
         return out
+
+    @property
+    def tracks(self) -> list[Track]:
+        return [] if self.movers is None else self.movers.tracks
+
+    def _track(self, rows: np.ndarray, cols: np.ndarray, t_s: float) -> None:
+        """Dynamic cells of this frame's obstacle points (floor seen there within the window and
+        after the cell last held an obstacle) -> the tracker."""
+        ft, ot = self._free_t[rows, cols], self._obst_t[rows, cols]
+        dyn = (ft >= t_s - self.movers.floor_window_s) & (ft > ot)
+        xy = self._origin + (np.stack([cols[dyn], rows[dyn]], axis=-1) + 0.5) * self.resolution
+        if self._static is not None and len(xy):  # the foot of a wall the map holds is not a person
+            xy = xy[~self._near_static(xy)]
+        self.dynamic_xy = xy
+        self.movers.update(self.dynamic_xy, t_s)
+
+    def _near_static(self, xy: np.ndarray, cells: int = 2) -> np.ndarray:
+        """Whether each world point lies within ``cells`` cells of an OCCUPIED cell of M."""
+        if self._static_near is None:
+            occ = (self._static.grid == OCCUPIED).astype(np.uint8)
+            self._static_near = cv2.dilate(occ, np.ones((2 * cells + 1, 2 * cells + 1), np.uint8)).astype(bool)
+        grid = self._static
+        row, col = grid.world_to_cell(xy)
+        inside = (row >= 0) & (row < grid.shape[0]) & (col >= 0) & (col < grid.shape[1])
+        out = np.zeros(len(xy), dtype=bool)
+        out[inside] = self._static_near[row[inside], col[inside]]
+        return out
+
+    def _predicted_cells(self, bx: np.ndarray, by: np.ndarray, pose, t_s: float) -> np.ndarray:
+        """BEV cells (body-frame centres) inside a disc a mover will sweep over the horizon."""
+        out = np.zeros(bx.shape, dtype=bool)
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        for centres, radius in self.movers.predicted_centres(t_s):
+            d = centres - np.asarray(pose[:2], dtype=np.float64)
+            body = np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=-1)
+            for x, y in body:
+                out |= (bx - x) ** 2 + (by - y) ** 2 <= radius**2
+        return out
+
+    def _movers_body(self, pose, t_s: float) -> np.ndarray:
+        """Body-frame positions (K, 2) of the confirmed movers now (constant velocity since seen)."""
+        now = [tr.xy + tr.v * (t_s - tr.last_t) for tr in self.movers.movers()]
+        if not now:
+            return np.zeros((0, 2))
+        d = np.asarray(now) - np.asarray(pose[:2], dtype=np.float64)
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        return np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=-1)
