@@ -88,7 +88,10 @@ def main(cfg: DictConfig) -> float:
     # a multirun cell that fails prints its line and lets the sweep go on (see odg.cli.user_errors)
     cell = hc.job.override_dirname if hc.mode == RunMode.MULTIRUN else None
     with user_errors(cell=cell):
+        from odg.numerics_env import apply_numerics_env
         from odg.schema import validate_config
+
+        apply_numerics_env(cfg.get("numerics_env"))  # before anything loads torch (numerics=portable)
         from odg.sim.layout import layout_from_cfg
 
         validate_config(cfg)  # every value, before any world, torch model or simulator is built

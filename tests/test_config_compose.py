@@ -108,7 +108,7 @@ def test_randobs_inherits_noobs():
     assert b.post_map_obstacles.random.count > 0
 
 
-@pytest.mark.parametrize("option,engine,autograd", [("fast", "fast", False), ("exact", "exact", True)])
+@pytest.mark.parametrize("option,engine,autograd", [("fast", "fast", False), ("exact", "exact", True), ("portable", "fast", False)])
 def test_numerics_preset_sets_engine_and_gradient(option, engine, autograd):
     for method in ("nomad", "odg_full", "navidiffusor"):
         cfg = _compose(f"method={method}", f"numerics={option}")

@@ -66,9 +66,12 @@ def provenance() -> dict:
     """The record's ``provenance`` block. Torch facts are read now (threads can be set per episode)."""
     import torch
 
+    from odg.numerics_env import current
+
     return {**_static(),
             "torch_threads": int(torch.get_num_threads()),
-            "torch_cpu_capability": str(torch.backends.cpu.get_cpu_capability())}
+            "torch_cpu_capability": str(torch.backends.cpu.get_cpu_capability()),
+            "numerics_env": current()}
 
 
 def _flat(d: dict, prefix: str = "") -> dict:
