@@ -8,7 +8,6 @@ defaults:
   - execution: sample0        # set by the method: how samples and d̂_trav become the PD waypoint
   - memory: none              # set by the method: none = per-frame BEV (the paper), rolling = obstacle memory
   - local_planner: none       # set by the method: none = the policy drives, mppi = classical MPPI baseline
-  - method: odg_full
   - policy: nomad_sim
   - robot: turtlebot4
   - camera: oakd
@@ -17,7 +16,8 @@ defaults:
   - segmenter: rdp
   - logger: local
   - episode: default
-  - numerics: fast          # fast | exact (bit-identical to the eager model and to older runs)
+  - numerics: fast          # fast | exact | portable (odg/numerics_env.py)
+  - method: odg_full          # after the stages' groups: a method may set any stage's value (e.g. mapper.bev.margin)
   - override hydra/job_logging: none
   - override hydra/hydra_logging: none
   - _self_

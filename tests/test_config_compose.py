@@ -29,6 +29,7 @@ METHODS = {
     "odg_replan": (DIRECTION, TRAV, ("aligned", "selected")),  # odg_full + replanning (beyond the paper)
     "odg_plus": (DIRECTION, "odg.selection.graded.GradedTraversabilitySelector", ("aligned", "selected")),
     "odg_plus_geo": (DIRECTION, "odg.selection.geodesic.GeodesicSelector", ("aligned", "selected")),
+    "odg_safe": (DIRECTION, "odg.selection.geodesic.GeodesicSelector", ("aligned", "selected")),  # docs/safety.md
     "mppi": ("odg.guidance.base.NoGuidance", PASS, ("first", "sample")),  # + local_planner=mppi: no policy
 }
 

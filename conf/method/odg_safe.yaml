@@ -18,6 +18,13 @@ method:
 mapper:
   bev:
     extent: [3.0, 3.0, 3.0]
+    # chosen on the corner val offices (+sweep=procgen_val_corner, procgen_val_corner_margin; 20
+    # episodes each; rule: the highest SR with CR <= 0.05, ties to the larger margin):
+    #   margin 0.05 (odg_plus_geo's): SR 0.85  CR 0.20  SPL 0.741
+    #   margin 0.025              : SR 0.90  CR 0.05  SPL 0.780   <- shipped
+    #   margin 0.0                : the same 20 episodes (0.17 + 0.025 m rasterises, at 5 cm cells,
+    #                               to the 0.17 m disc: 57 cells; 0.22 m is 89)
+    margin: 0.025
 memory:
   static_map: true     # M's OCCUPIED cells are BEV obstacles too (Nav2's static layer)
 replanner:
