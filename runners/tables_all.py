@@ -121,6 +121,7 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("procgen_val/geo_rail0.00"),
     Tables("procgen_val/geo_rail0.15"),
     Tables("barn/mapped_turtlebot4_seed0", ("--ci",)),
+    Tables("randobs_safe", ("--ci",)),
     Tables("procgen_val_corner/methods"),
     Tables("procgen_val_corner/safe_margin0.05"),
     Tables("procgen_val_corner/safe_margin0.025"),
