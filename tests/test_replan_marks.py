@@ -150,7 +150,7 @@ def test_odg_safe_is_odg_plus_geo_with_seen_marks():
     assert (a["replanner"].pop("marks"), a["replanner"].pop("mark_radius_m")) == ("seen", 0.0)
     assert (b["replanner"].pop("marks", "closing"), b["replanner"].pop("mark_radius_m")) == ("closing", 0.05)
     assert a["method"].pop("name") == "odg_safe" and b["method"].pop("name") == "odg_plus_geo"
-    assert a["memory"].pop("static_map") is True and "static_map" not in b["memory"]
+    assert a["memory"].pop("static_map") is False and "static_map" not in b["memory"]  # chosen on val
     assert (a["mapper"]["bev"].pop("margin"), b["mapper"]["bev"].pop("margin")) == (0.025, 0.05)  # chosen on val
     assert a == b
     rp = build_parts(safe).replanner
