@@ -12,6 +12,7 @@ hydra:
   sweeper:
     params:
       method: odg_safe
+      memory.static_map: 'true'   # as odg_safe was when its margin was chosen (the layer is off since)
       mapper.bev.margin: 0.05,0.025
       env: procgen_val_corner
       env.seed: range(0,10)
