@@ -31,7 +31,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from odg.eval.provenance import cpu_model, git, package_version
+from odg.eval.provenance import cpu_flags, cpu_model, git, package_version
 from odg.eval.records import write_json_atomic
 
 BENCH_DIR = Path(__file__).resolve().parent
@@ -93,16 +93,9 @@ def cpu_isa() -> dict[str, Any]:
         capability = torch.backends.cpu.get_cpu_capability()
     except Exception:  # noqa: BLE001 - a machine without torch still gets its flags
         capability = None
-    flags = None
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("flags"):
-                have = set(line.split(":", 1)[1].split())
-                flags = [f for f in ISA_FLAGS if f in have]
-                break
-    except OSError:
-        pass
-    return {"aten_cpu_capability": capability, "isa_flags": flags}
+    have = cpu_flags()
+    return {"aten_cpu_capability": capability,
+            "isa_flags": None if have is None else [f for f in ISA_FLAGS if f in have]}
 
 
 def machine() -> dict[str, Any]:

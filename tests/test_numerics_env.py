@@ -4,22 +4,18 @@ torch loads, recorded in provenance; a process whose torch loaded under other se
 from __future__ import annotations
 
 import json
-from pathlib import Path
-
 import pytest
 
 from conftest import run_cli
 from odg.errors import OdgError
+from odg.eval.provenance import cpu_flags
 from odg.numerics_env import KEYS, apply_numerics_env, current
 
 PORTABLE = {"ATEN_CPU_CAPABILITY": "avx2", "ONEDNN_MAX_CPU_ISA": "AVX2", "MKL_CBWR": "AVX2,STRICT"}
 
 
 def _has_avx2() -> bool:
-    try:
-        return " avx2 " in Path("/proc/cpuinfo").read_text().replace("\n", " ")
-    except OSError:
-        return False
+    return "avx2" in (cpu_flags() or set())
 
 
 def test_torch_loaded_under_other_settings_is_one_line():

@@ -33,15 +33,26 @@ def git(*args: str) -> str | None:
     return out.stdout.strip() if out.returncode == 0 else None
 
 
-def cpu_model() -> str | None:
-    """The CPU's ``model name`` from /proc/cpuinfo; None where there is none (not Linux)."""
+def _cpuinfo(field: str) -> str | None:
+    """The first /proc/cpuinfo line's value for ``field``; None where there is none (not Linux)."""
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.lower().startswith("model name"):
-                return line.split(":", 1)[1].strip() or None
+            if line.lower().startswith(field):
+                return line.split(":", 1)[1].strip()
     except OSError:
         pass
     return None
+
+
+def cpu_model() -> str | None:
+    """The CPU's ``model name`` from /proc/cpuinfo; None where there is none (not Linux)."""
+    return _cpuinfo("model name") or None
+
+
+def cpu_flags() -> set[str] | None:
+    """The CPU's instruction-set ``flags`` from /proc/cpuinfo; None where there are none."""
+    flags = _cpuinfo("flags")
+    return None if flags is None else set(flags.split())
 
 
 def package_version(dist: str) -> str | None:

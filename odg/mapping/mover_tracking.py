@@ -28,6 +28,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+from scipy.spatial import cKDTree
 
 
 @dataclass
@@ -49,26 +52,15 @@ class Track:
 
 
 def cluster_points(xy: np.ndarray, link_m: float) -> list[np.ndarray]:
-    """Single-linkage clusters (index arrays) of the points ``xy`` (N, 2) at distance ``link_m``."""
+    """Single-linkage clusters (index arrays) of the points ``xy`` (N, 2) at distance ``link_m``:
+    the connected components of the graph joining points within ``link_m`` (scipy)."""
     xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
-    n = len(xy)
-    if n == 0:
+    if len(xy) == 0:
         return []
-    parent = np.arange(n)
-
-    def root(i: int) -> int:
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    d2 = ((xy[:, None, :] - xy[None, :, :]) ** 2).sum(-1)
-    for i, j in zip(*np.nonzero(np.triu(d2 <= link_m**2, k=1))):
-        ri, rj = root(int(i)), root(int(j))
-        if ri != rj:
-            parent[rj] = ri
-    roots = np.array([root(i) for i in range(n)])
-    return [np.flatnonzero(roots == r) for r in np.unique(roots)]
+    pairs = cKDTree(xy).query_pairs(link_m, output_type="ndarray")
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(xy), len(xy)))
+    _, labels = connected_components(graph, directed=False)
+    return [np.flatnonzero(labels == k) for k in np.unique(labels)]
 
 
 def _slope(history: np.ndarray) -> np.ndarray:

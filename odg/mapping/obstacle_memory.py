@@ -118,12 +118,7 @@ class ObstacleMemory:
         """BEV cells (body-frame centres ``bx, by``) whose world point is OCCUPIED in M."""
         c, s = math.cos(pose[2]), math.sin(pose[2])
         world = np.stack([pose[0] + c * bx - s * by, pose[1] + s * bx + c * by], axis=-1)
-        grid = self._static
-        row, col = grid.world_to_cell(world)
-        inside = (row >= 0) & (row < grid.shape[0]) & (col >= 0) & (col < grid.shape[1])
-        out = np.zeros(row.shape, dtype=bool)
-        out[inside] = grid.grid[row[inside], col[inside]] == OCCUPIED
-        return out
+        return _lookup(self._static.grid == OCCUPIED, self._static, world)
 
     @property
     def tracks(self) -> list[Track]:
@@ -145,29 +140,34 @@ class ObstacleMemory:
         if self._static_near is None:
             occ = (self._static.grid == OCCUPIED).astype(np.uint8)
             self._static_near = cv2.dilate(occ, np.ones((2 * cells + 1, 2 * cells + 1), np.uint8)).astype(bool)
-        grid = self._static
-        row, col = grid.world_to_cell(xy)
-        inside = (row >= 0) & (row < grid.shape[0]) & (col >= 0) & (col < grid.shape[1])
-        out = np.zeros(len(xy), dtype=bool)
-        out[inside] = self._static_near[row[inside], col[inside]]
-        return out
+        return _lookup(self._static_near, self._static, xy)
 
     def _predicted_cells(self, bx: np.ndarray, by: np.ndarray, pose, t_s: float) -> np.ndarray:
         """BEV cells (body-frame centres) inside a disc a mover will sweep over the horizon."""
         out = np.zeros(bx.shape, dtype=bool)
-        c, s = math.cos(pose[2]), math.sin(pose[2])
         for centres, radius in self.movers.predicted_centres(t_s):
-            d = centres - np.asarray(pose[:2], dtype=np.float64)
-            body = np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=-1)
-            for x, y in body:
+            for x, y in _to_body(pose, centres):
                 out |= (bx - x) ** 2 + (by - y) ** 2 <= radius**2
         return out
 
     def _movers_body(self, pose, t_s: float) -> np.ndarray:
         """Body-frame positions (K, 2) of the confirmed movers now (constant velocity since seen)."""
         now = [tr.xy + tr.v * (t_s - tr.last_t) for tr in self.movers.movers()]
-        if not now:
-            return np.zeros((0, 2))
-        d = np.asarray(now) - np.asarray(pose[:2], dtype=np.float64)
-        c, s = math.cos(pose[2]), math.sin(pose[2])
-        return np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=-1)
+        return _to_body(pose, np.asarray(now).reshape(-1, 2))
+
+
+def _lookup(mask: np.ndarray, grid: OccupancyGrid, xy: np.ndarray) -> np.ndarray:
+    """``mask`` (a raster of ``grid``'s shape) at world points ``xy`` (..., 2); False off the grid."""
+    row, col = grid.world_to_cell(xy)
+    inside = (row >= 0) & (row < grid.shape[0]) & (col >= 0) & (col < grid.shape[1])
+    out = np.zeros(row.shape, dtype=bool)
+    out[inside] = mask[row[inside], col[inside]]
+    return out
+
+
+def _to_body(pose, xy: np.ndarray) -> np.ndarray:
+    """World points ``xy`` (K, 2) in the body frame of ``pose`` (as odg.planning.waypoints.body_xy,
+    a layer above this one)."""
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    d = np.asarray(xy, dtype=np.float64) - np.asarray(pose[:2], dtype=np.float64)
+    return np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=-1)
