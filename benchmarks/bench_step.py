@@ -44,7 +44,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from _results import add_json_argument, check_writable, cpu_isa, write_results  # noqa: E402
 from odg.eval.provenance import cpu_model  # noqa: E402
 
-from odg.config import policy_checkpoint  # noqa: E402
+from odg.config import CONF_DIR, policy_checkpoint  # noqa: E402
 from odg.control.pd import pd_control  # noqa: E402
 from odg.guidance.base import GuidanceTarget  # noqa: E402
 from odg.guidance.direction import DirectionGuidance  # noqa: E402
@@ -242,6 +242,14 @@ def _model_figures(res, label, model, engines) -> dict:
     return out
 
 
+def _realistic_sensors():
+    """``sensors=realistic`` bound to an episode (conf/sensors/realistic.yaml)."""
+    from hydra.utils import instantiate
+    from omegaconf import OmegaConf
+
+    return instantiate(OmegaConf.load(CONF_DIR / "sensors" / "realistic.yaml")).episode(0)
+
+
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -265,9 +273,12 @@ def main(argv=None) -> int:
     print(f"torch {torch.__version__}, {torch.get_num_threads()} thread(s), {a.repeats} repeats")
     scene = _Scene()
     try:
+        sens, frame0 = _realistic_sensors(), scene.world.onboard_frame()
         sim_stage = _interleaved({"render": scene.world.onboard_frame,
-                                  "physics": lambda: scene.world.step(0.2, 0.3, 0.25)}, a.repeats)
-        print(f"simulator: onboard render {sim_stage['render']:.2f} ms, physics step (0.25 s) {sim_stage['physics']:.2f} ms")
+                                  "physics": lambda: scene.world.step(0.2, 0.3, 0.25),
+                                  "sensors": lambda: (sens.onboard_frame(frame0), sens.drive())}, a.repeats)
+        print(f"simulator: onboard render {sim_stage['render']:.2f} ms, physics step (0.25 s) {sim_stage['physics']:.2f} ms; "
+              f"sensors=realistic per cycle (stereo depth model + drive error) {sim_stage['sensors']:.2f} ms")
         torch.manual_seed(0)  # the random weights of the full-size model
         full_model = build_nomad().eval()
         labels = {"full": "full-size NoMaD (random weights)", "sim": "shipped sim checkpoint"}
@@ -282,6 +293,8 @@ def main(argv=None) -> int:
     print(f"\nheadline, the shipped checkpoint (what users run), {DEFAULT_ENGINE} engine: "
           f"cycle/official = {s['ratio']:.3f} (guidance overhead {s['guidance_overhead']:.3f}); "
           f"full-size random weights: {d['ratio']:.3f}")
+    print(f"sensors=realistic: {sim_stage['sensors']:.2f} ms per cycle = {sim_stage['sensors'] / s['cycle']:.3f} "
+          f"of the shipped checkpoint's {DEFAULT_ENGINE} cycle (target <= 0.05)")
     print(f"ratio cycle/official={d['ratio']:.3f} guidance_overhead={d['guidance_overhead']:.3f} "
           f"sim_ratio={s['ratio']:.3f}")
     write_results(a.json, __file__, {
@@ -291,6 +304,7 @@ def main(argv=None) -> int:
         "engines_run": engines,
         "default_engine": DEFAULT_ENGINE,
         "simulator": {"render_ms": sim_stage["render"], "physics_ms": sim_stage["physics"],
+                      "sensors_realistic_ms": sim_stage["sensors"],
                       "physics_simulated_s": 0.25},
         "models": {"full": _model_figures(full, labels["full"], full_model, engines),
                    "sim": _model_figures(sim, labels["sim"], sim_model, engines)},

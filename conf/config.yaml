@@ -17,6 +17,7 @@ defaults:
   - logger: local
   - episode: default
   - numerics: fast          # fast | exact | portable (odg/numerics_env.py)
+  - sensors: ideal          # ideal | realistic | onboard | overhead | calibration | actuation (odg/sensors)
   - method: odg_full          # after the stages' groups: a method may set any stage's value (e.g. mapper.bev.margin)
   - override hydra/job_logging: none
   - override hydra/hydra_logging: none

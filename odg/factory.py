@@ -25,6 +25,7 @@ if TYPE_CHECKING:
     from odg.mapping.obstacle_memory import ObstacleMemory
     from odg.planning.replan import Replanner
     from odg.selection.base import Selector
+    from odg.sensors.model import Sensors
     from odg.sim.layout import Layout
     from odg.sim.world import OnboardCameraSpec, RobotSpec
 
@@ -49,6 +50,7 @@ class Parts:
     bev: Callable
     memory: "ObstacleMemory | None" = None  # None: the per-frame BEV (the paper)
     local_planner: "MPPIPlanner | None" = None  # None: the policy drives; else a classical planner
+    sensors: "Sensors | None" = None  # None: ideal sensors (conf/sensors/ideal.yaml)
 
     def scene(self, path_index: int, episode_seed: int = 0) -> "Scene":
         """:func:`odg.eval.episode.prepare_scene` with these parts (the caller closes its world)."""
@@ -56,7 +58,8 @@ class Parts:
 
         return prepare_scene(self.layout, int(path_index), planner=self.planner, segmenter=self.segmenter,
                              mapper=self.mapper, robot=self.robot, camera=self.camera,
-                             physics_hz=self.settings.physics_hz, episode_seed=int(episode_seed))
+                             physics_hz=self.settings.physics_hz, episode_seed=int(episode_seed),
+                             **({"sensors": self.sensors} if self.sensors is not None else {}))
 
     @property
     def needs_policy(self) -> bool:
@@ -115,6 +118,7 @@ def build_parts(cfg: DictConfig) -> Parts:
         bev=instantiate_part(cfg.mapper.bev, "mapper.bev"),
         memory=instantiate_part(cfg.memory, "memory") if cfg.get("memory") else None,
         local_planner=instantiate_part(cfg.local_planner, "local_planner") if cfg.get("local_planner") else None,
+        sensors=instantiate_part(cfg.sensors, "sensors") if cfg.get("sensors") else None,
     )
 
 

@@ -40,6 +40,7 @@ from odg.sim.layout import Layout, Obstacle
 from odg.sim.movers import episode_crossings
 from odg.sim.obstacles import place_random_obstacles
 from odg.sim.odometry import Odometry, OdometryNoise
+from odg.sensors.model import SensorEpisode, Sensors
 from odg.sim.world import DepthFrame, OnboardCameraSpec, RobotSpec, World
 
 
@@ -92,6 +93,7 @@ class Scene:
     timings: dict
     planner: Callable  # what made ``planned`` / ``segmentation`` with the robot's radius bound (a replanner reuses it)
     segmenter: Callable
+    sensors: SensorEpisode = field(default_factory=lambda: Sensors().episode(0))  # how the sensors err (ideal: not at all)
 
     @property
     def start(self) -> np.ndarray:
@@ -112,12 +114,17 @@ def reseeded(layout: Layout, episode_seed: int) -> Layout:
     return replace(layout, post_map_obstacles=replace(pm, random=replace(pm.random, seed=seed)))
 
 
-def build_map(world: World, mapper: Callable = overhead_occupancy) -> tuple[list[DepthFrame], OccupancyGrid]:
-    """Capture every overhead camera once and fuse their grids over the room (+ walls)."""
+def build_map(world: World, mapper: Callable = overhead_occupancy,
+              sensors: SensorEpisode | None = None) -> tuple[list[DepthFrame], OccupancyGrid]:
+    """Capture every overhead camera once and fuse their grids over the room (+ walls). With a
+    sensor model the frames are as the real cameras would give them (noisy depth, the believed
+    calibration): the map is made from those."""
     room = world.layout.room
     t = room.wall_thickness
     bounds = (-t, -t, room.size[0] + t, room.size[1] + t)
     frames = [world.capture_overhead(i) for i in range(len(world.layout.overhead_cameras))]
+    if sensors is not None:
+        frames = [sensors.overhead_frame(f) for f in frames]
     grids = [mapper(f.depth, f.intrinsics, f.calibration, bounds=bounds) for f in frames]
     return frames, _fuse(grids)
 
@@ -132,11 +139,13 @@ def prepare_scene(
     camera: OnboardCameraSpec = OnboardCameraSpec(),
     physics_hz: float = 60.0,
     episode_seed: int = 0,
+    sensors: Sensors = Sensors(),
 ) -> Scene:
     """World, overhead map, plans, segmentation, post-map obstacles and ℓ for one episode.
     With ``post_map_obstacles.reseed_per_episode`` the random obstacles are drawn from
     ``(random.seed, episode_seed)`` instead of ``random.seed`` alone. ``planner`` (default: the
-    grid planner for ``robot``'s radius) takes ``(grid, start_xy, goal_xy)``."""
+    grid planner for ``robot``'s radius) takes ``(grid, start_xy, goal_xy)``. ``sensors`` (default
+    ideal) is bound to ``episode_seed`` and kept in the scene for the loop."""
     layout.path(path_index)  # validates the index
     planner = partial(plan_path, robot_radius=robot.radius) if planner is None else planner
     layout = reseeded(layout, episode_seed)
@@ -145,7 +154,8 @@ def prepare_scene(
     world = World(layout, robot=robot, onboard=camera, physics_hz=physics_hz)
     try:
         t1 = time.perf_counter()
-        frames, grid = build_map(world, mapper)
+        sens = sensors.episode(int(episode_seed))
+        frames, grid = build_map(world, mapper, sens)
         tm["mapping_s"] = time.perf_counter() - t1
         t1 = time.perf_counter()
         planned = []
@@ -183,7 +193,8 @@ def prepare_scene(
         except PlanningError as e:
             raise PlanningError(f"{layout.source}: path {path_index} on the true scene: {e}") from None
         tm["scene_s"] = time.perf_counter() - t0
-        return Scene(layout, path_index, world, frames, grid, planned, seg, post, free, tg, ell, tm, planner, segmenter)
+        return Scene(layout, path_index, world, frames, grid, planned, seg, post, free, tg, ell, tm, planner, segmenter,
+                     sens)
     except BaseException:
         world.close()
         raise
@@ -241,6 +252,9 @@ def run_episode(
     start, goal = scene.start, scene.goal
     world.spawn_robot(*start)
     odo = Odometry(start, settings.odometry_noise, seed=seed)
+    sensors = scene.sensors
+    hold_s = 0.0 if sensors.actuation is None else sensors.actuation.latency_periods * dt
+    last_cmd = (0.0, 0.0)  # what the wheels run until a late command arrives
     tracker = ActiveWaypointTracker(scene.segmentation.points, scene.segmentation.breakpoints)
     perception, selector, controller, replanner = method.perception, method.selector, method.controller, method.replanner
     controller.reset(int(seed))
@@ -261,7 +275,7 @@ def run_episode(
         with clock("render"):
             active, _ = tracker.update(pose[:2])  # active intermediate waypoint of the path
             d_hat = body_direction(pose, active)  # desired unit direction d̂ (body frame)
-            frame = world.onboard_frame()
+            frame = sensors.onboard_frame(world.onboard_frame())
         with clock("bev_select"):
             grid = perception.update(frame.depth, pose, t)  # BEV traversability map (None: read by no stage)
             sel = selector.select(grid, d_hat, waypoint=body_xy(pose, active))  # d̂_trav (Eq. 7)
@@ -274,8 +288,15 @@ def run_episode(
         for key, value in cmd.log.items():
             log[key].append(value)
         with clock("physics"):
-            res = world.step(cmd.v, cmd.w, dt)
-        odo.integrate(res.increments)
+            if sensors.ideal:
+                res = world.step(cmd.v, cmd.w, dt)
+                odo.integrate(res.increments)
+            else:  # the drive errs (latency, wheel-speed error) and the encoders do not see it
+                fv, fw = sensors.drive()
+                res = world.step(cmd.v * fv, cmd.w * fw, dt,
+                                 hold=(last_cmd[0] * fv, last_cmd[1] * fw, hold_s) if hold_s > 0 else None)
+                odo.integrate(sensors.encoders(res.increments, (fv, fw)))
+                last_cmd = (cmd.v, cmd.w)
         touching = bool(res.touched)
         collisions += int(touching and not in_contact)  # the paper's collision: any contact onset
         in_contact = touching

@@ -16,12 +16,9 @@ from odg.planning.waypoints import ActiveWaypointTracker, body_direction
 
 def _scene_for(record: dict):
     from odg.factory import build_parts
-    from odg.eval.episode import prepare_scene
-
     cfg = OmegaConf.create(record["config"])
     parts = build_parts(cfg)
-    scene = prepare_scene(parts.layout, int(cfg.path), planner=parts.planner, segmenter=parts.segmenter,
-                          mapper=parts.mapper, robot=parts.robot, camera=parts.camera)
+    scene = parts.scene(int(cfg.path), int(cfg.seed))  # the record's own episode: its obstacles and sensors
     return cfg, parts, scene
 
 

@@ -119,6 +119,7 @@ def build_record(cfg: DictConfig, config_hash: str, scene: Scene, result: Episod
         "post_map_heights": [float(o.height) for o in scene.post_map],
         "obstacles_reseeded": bool(scene.layout.post_map_obstacles.reseed_per_episode
                                    and scene.layout.post_map_obstacles.random.count > 0),
+        **({"sensors": sens} if (sens := scene.sensors.record()) else {}),  # only where a sensor errs
         "stage_ms": result.stage_ms,
         "scene_timings_s": scene.timings,
         "log": result.log,

@@ -359,8 +359,9 @@ class World:
         yaw = self.bc.getEulerFromQuaternion(orn)[2]
         return np.array([pos[0], pos[1], yaw])
 
-    def step(self, v: float, w: float, duration: float) -> "StepResult":
-        """Drive the robot with (v, w) for ``duration`` seconds of physics.
+    def step(self, v: float, w: float, duration: float, hold: tuple[float, float, float] | None = None) -> "StepResult":
+        """Drive the robot with (v, w) for ``duration`` seconds of physics (``hold = (v0, w0, s)``:
+        the previous command (v0, w0) still runs for the first ``s`` seconds, a command latency).
 
         The commanded body velocity is imposed on every physics step (an ideal velocity
         controller); the contact solver then resolves collisions, so a light obstacle is pushed
@@ -374,9 +375,11 @@ class World:
         increments = np.zeros((n, 3))
         prev = self.true_pose()
         h = self.robot_spec.height / 2 + 0.002
+        n_hold = 0 if hold is None else int(round(hold[2] / self.physics_dt))
         for k in range(n):
             yaw = prev[2]
-            self.bc.resetBaseVelocity(self.robot_id, [v * math.cos(yaw), v * math.sin(yaw), 0.0], [0.0, 0.0, w])
+            vk, wk = (hold[0], hold[1]) if k < n_hold else (v, w)
+            self.bc.resetBaseVelocity(self.robot_id, [vk * math.cos(yaw), vk * math.sin(yaw), 0.0], [0.0, 0.0, wk])
             if self.movers:  # where their schedules put them at the end of this sub-step
                 self._move_movers(self.time_s + self.physics_dt, prev[:2])
             self.bc.stepSimulation()
