@@ -33,13 +33,36 @@ def _line(rec: dict) -> str:
     return (f"[episode] {rec['method']} {rec['env']} path={rec['path']} seed={rec['seed']}: "
             f"success={int(rec['success'])} closeness={rec['closeness_m']:.3f} m collided={int(rec['collided'])} "
             f"spl={rec['spl']:.3f} length={rec['path_length_m']:.2f}/{rec['shortest_path_m']:.2f} m "
-            f"steps={rec['steps']} sim={rec['sim_time_s']:.1f}s wall={rec['wall_time_s']:.1f}s")
+            f"steps={rec['steps']} sim={rec['sim_time_s']:.1f}s wall={rec['wall_time_s']:.1f}s"
+            + (f" failure={rec['failure']['stage']} (no path on the sensed map)" if rec.get("failure") else ""))
+
+
+def _scene_or_unplanned(parts, path: int, seed: int):
+    """The episode's scene, and None; or, where sensors that err leave the map without a path
+    (their noise closed a passage or covered the start), the scene on the true map with those
+    sensors' record, and the failure: the episode then records a robot that never left the start.
+    A layout that has no path on the true map either is still the user's error."""
+    from dataclasses import replace
+
+    from odg.errors import PlanningError
+
+    try:
+        return parts.scene(path, episode_seed=seed), None
+    except PlanningError as e:
+        if parts.sensors is None or parts.sensors.ideal:
+            raise
+        scene = replace(parts, sensors=None).scene(path, episode_seed=seed)  # raises if the layout is at fault
+        sens = parts.sensors.episode(seed)  # the same draws as the failed attempt: its record
+        for frame in scene.overhead:
+            sens.overhead_frame(frame)
+        scene.sensors = sens
+        return scene, {"stage": "map", "error": str(e)}
 
 
 def run(cfg: DictConfig, out_dir: Path) -> dict:
     from odg.config import result_hashes
     from odg.factory import build_method, build_parts
-    from odg.eval.episode import run_episode
+    from odg.eval.episode import run_episode, unplanned_result
     from odg.eval.records import check_record, load_complete_record, remove_stale_temps, write_json_atomic
     from odg.eval.report import build_record, save_outputs
     from odg.eval.media import MediaRequest
@@ -59,13 +82,18 @@ def run(cfg: DictConfig, out_dir: Path) -> dict:
     t0 = time.perf_counter()
     parts = build_parts(cfg)
     method = build_method(cfg, parts)  # the policy is loaded unless a local planner drives (method=mppi)
-    scene = parts.scene(int(cfg.path), episode_seed=int(cfg.seed))
+    scene, failure = _scene_or_unplanned(parts, int(cfg.path), int(cfg.seed))
     observer = media.observer(parts)  # records video / Rerun streams only when asked
     try:
-        result = run_episode(scene, method, parts.settings, seed=int(cfg.seed), observer=observer)
+        if failure is None:
+            result = run_episode(scene, method, parts.settings, seed=int(cfg.seed), observer=observer)
+        else:
+            result = unplanned_result(scene, parts.settings)
     finally:
         scene.world.close()
     rec = build_record(cfg, h, scene, result, wall_total_s=time.perf_counter() - t0)
+    if failure is not None:  # the robot had no path: none is drawn, and the record says why
+        rec.update(failure=failure, planned_path=[], breakpoints=[], headings_deg=[])
     check_record(rec)  # the last line of defence: no NaN or inf metric is ever written
     save_outputs(out_dir, rec, scene, plot=bool(cfg.get("plot", True)))
     if cfg.logger.get("wandb"):

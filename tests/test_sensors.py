@@ -167,3 +167,15 @@ def test_scale_zero_episode_is_the_ideal_episode(tiny_conf_dir, tiny_checkpoint,
     assert set(s["levels"]) == {"onboard", "overhead", "calibration", "actuation"}
     assert s["overhead"][0]["misregistration"]["planar_mean_m"] > 0 and 0 < s["onboard_invalid_frac"]["mean"] < 1
     assert s["speed_factor"]["v_std"] > 0
+
+
+def test_a_sensed_map_without_a_path_is_a_recorded_failure(tiny_conf_dir, tiny_checkpoint, tmp_path):
+    import run as run_module
+
+    common = [f"hydra.searchpath=[file://{tiny_conf_dir}]", "env=tiny", f"policy.checkpoint={tiny_checkpoint}",
+              "episode.time_budget_s=1.0", "method=odg_full", "sensors=overhead", "sensors.scale=4"]
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        rec = run_module.run(compose("config", overrides=common), tmp_path / "noisy")
+    assert rec["failure"]["stage"] == "map" and "path" in rec["failure"]["error"]
+    assert rec["steps"] == 0 and not rec["success"] and rec["planned_path"] == []
+    assert rec["closeness_m"] == pytest.approx(2.0) and rec["sensors"]["overhead"][0]["invalid_frac"] >= 0

@@ -227,6 +227,17 @@ class EpisodeResult:
         return sum(1 for e in self.replans if e.ok)
 
 
+def unplanned_result(scene: Scene, settings: EpisodeSettings = EpisodeSettings()) -> EpisodeResult:
+    """The episode of a robot that got no path (its sensed map had none): it stays at the start.
+    ``scene`` is the scene on the true map, for ℓ and the budget."""
+    budget = settings.time_budget_s
+    if budget is None:
+        budget = settings.budget_factor * scene.shortest_path_m / scene.world.robot_spec.max_v + settings.budget_offset_s
+    start = scene.start[None, :]
+    metrics = compute_metrics(start[:, :2], scene.goal, 0, scene.shortest_path_m, settings.success_radius)
+    return EpisodeResult(metrics, start.copy(), start.copy(), 0, 0.0, 0.0, budget, False, 0, {}, {})
+
+
 def ignore_step(observation: StepObservation) -> None:
     """The default observer: the loop shows its cycles to no one."""
 
