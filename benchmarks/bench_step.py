@@ -242,6 +242,12 @@ def _model_figures(res, label, model, engines) -> dict:
     return out
 
 
+def _available(engines) -> list[str]:
+    import importlib.util
+
+    return [e for e in engines if e != "onnx" or importlib.util.find_spec("onnxruntime") is not None]
+
+
 def _realistic_sensors():
     """``sensors=realistic`` bound to an episode (conf/sensors/realistic.yaml)."""
     from hydra.utils import instantiate
@@ -256,7 +262,8 @@ def main(argv=None) -> int:
     ap.add_argument("--repeats", type=int, default=30)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--checkpoint", default=str(policy_checkpoint()), help="default: policy=nomad_sim's")
-    ap.add_argument("--engines", default=",".join(ENGINES), help="comma-separated subset of " + ",".join(ENGINES))
+    ap.add_argument("--engines", default=",".join(_available(ENGINES)), help="comma-separated subset of " + ",".join(ENGINES)
+                    + " (default: those installed; onnx needs onnxruntime)")
     ap.add_argument("--profile", action="store_true", help="also print a torch.profiler table")
     add_json_argument(ap, __file__)
     a = ap.parse_args(argv)

@@ -117,5 +117,24 @@ def test_runner_engines_agree_and_exact_matches_eager(small_model):
 
 
 def test_unknown_engine_is_a_one_line_error(small_model):
-    with pytest.raises(OdgError, match="policy.engine='turbo': choose one of fast, exact, eager"):
+    with pytest.raises(OdgError, match="policy.engine='turbo': choose one of fast, exact, eager, onnx"):
         make_engine(small_model, "turbo")
+
+
+@pytest.mark.slow
+def test_onnx_engine_equals_the_fast_one_to_rounding(small_model, tmp_path, monkeypatch):
+    pytest.importorskip("onnxruntime")
+    pytest.importorskip("onnxscript")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))  # the export cache: made here, then read back
+    eng = make_engine(small_model, "onnx")
+    again = make_engine(small_model, "onnx")
+    assert len(list((tmp_path / "odg" / "onnx").glob("*.onnx"))) == 1
+    fast = make_engine(small_model, "fast")
+    with torch.no_grad():
+        for k in (9, 3, 0):
+            a, c = _inputs(small_model, seed=k)
+            ref = small_model("noise_pred_net", sample=a, timestep=torch.tensor(k), global_cond=c)
+            out = eng("noise_pred_net", sample=a, timestep=torch.tensor(k), global_cond=c)
+            assert torch.allclose(out, ref, atol=1e-5, rtol=1e-5), float((out - ref).abs().max())
+            assert torch.equal(again("noise_pred_net", sample=a, timestep=torch.tensor(k), global_cond=c), out)
+            assert torch.allclose(out, fast("noise_pred_net", sample=a, timestep=torch.tensor(k), global_cond=c), atol=1e-5)
