@@ -168,6 +168,7 @@ RULES: list[tuple[str, str, str]] = [
     ("sensors.onboard.lowtex_dropout", "float in [0, 1]", ""),
     ("sensors.onboard.patch_px", "int >= 1", "px"),
     ("sensors.onboard.speckle", "float in [0, 1]", ""),
+    ("sensors.onboard.median_px", "int in [0, 5]", "px"),  # 0, 3 or 5 (odg/sensors/depth_noise.py)
     ("sensors.overhead.baseline_m", "float > 0", "m"),
     ("sensors.overhead.disparity_std_px", "float >= 0", "px"),
     ("sensors.overhead.range_std_m", "float >= 0", "m"),
@@ -178,6 +179,7 @@ RULES: list[tuple[str, str, str]] = [
     ("sensors.overhead.lowtex_dropout", "float in [0, 1]", ""),
     ("sensors.overhead.patch_px", "int >= 1", "px"),
     ("sensors.overhead.speckle", "float in [0, 1]", ""),
+    ("sensors.overhead.median_px", "int in [0, 5]", "px"),  # 0, 3 or 5 (odg/sensors/depth_noise.py)
     ("sensors.calibration.translation_std_m", "float >= 0", "m"),
     ("sensors.calibration.rotation_std_deg", "float >= 0", "deg"),
     ("sensors.actuation.latency_periods", "float in [0, 1]", ""),

@@ -12,3 +12,4 @@ onboard:
   lowtex_dropout: 0.05
   patch_px: 8
   speckle: 0.002
+  median_px: 5

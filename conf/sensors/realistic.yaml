@@ -12,7 +12,8 @@ onboard:           # the robot's OAK-D stereo depth, as the BEV sees it
   edge_rel_jump: 0.05
   lowtex_dropout: 0.05       # 5 % of the image (8-px patches) without a stereo match
   patch_px: 8
-  speckle: 0.002             # after DepthAI's speckle filter, a few false matches per thousand
+  speckle: 0.002             # raw stereo mismatches, a few per thousand pixels
+  median_px: 5               # the OAK-D's on-device median filter (DepthAI MedianFilter.KERNEL_5x5; its 7x7 is stronger, OpenCV's float median stops at 5)
 overhead:          # the overhead camera: a time-of-flight depth camera (the paper names none; docs/sensors.md says why not stereo)
   range_std_m: 0.017         # Azure Kinect DK: random error sigma <= 17 mm
   min_range_m: 0.5           # Azure Kinect DK NFOV: from 0.5 m (its far limit, 3.9-5.5 m, is not applied: the simulated mount is higher than a ceiling)

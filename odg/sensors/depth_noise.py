@@ -18,12 +18,16 @@ order whichever factor is zero):
   of the patches are dropped.
 * **Speckle.** A fraction ``speckle`` of the pixels get a false depth drawn uniformly between
   ``min_range_m`` and their true depth (a mismatch always lands nearer: a larger disparity).
+* **The camera's median filter** (``median_px`` 3 or 5; 0: off), applied last, as the OAK-D's
+  on-device post-processing does (DepthAI's ``MedianFilter.KERNEL_3x3/5x5``): it removes isolated
+  false matches and small holes. OpenCV's ``medianBlur`` (float32 supports 3 and 5).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 
 from odg.errors import OdgError
@@ -45,19 +49,23 @@ class StereoDepthNoise:
     lowtex_dropout: float = 0.0  # fraction of the image's patches with no stereo match
     patch_px: int = 8  # the side of a low-texture patch in pixels
     speckle: float = 0.0  # fraction of pixels with a false, nearer depth
+    median_px: int = 0  # the camera's own median filter, 3 or 5 px (0: off)
 
     def __post_init__(self):
         for k in ("edge_dropout", "lowtex_dropout", "speckle"):
             v = getattr(self, k)
             if not 0.0 <= v <= 1.0:
                 raise OdgError(f"sensors: {k} is a fraction in [0, 1], got {v}")
+        if self.median_px not in (0, 3, 5):
+            raise OdgError(f"sensors: median_px is 0 (off), 3 or 5, got {self.median_px}")
         if self.baseline_m <= 0 or self.disparity_std_px < 0 or self.range_std_m < 0 or self.patch_px < 1:
             raise OdgError(f"sensors: baseline_m > 0, disparity_std_px >= 0, patch_px >= 1 (got {self})")
 
     @property
     def ideal(self) -> bool:
         return (self.disparity_std_px == 0 and self.range_std_m == 0 and self.min_range_m <= 0 and self.max_range_m is None
-                and self.edge_dropout == 0 and self.lowtex_dropout == 0 and self.speckle == 0)
+                and self.edge_dropout == 0 and self.lowtex_dropout == 0 and self.speckle == 0
+                and self.median_px == 0)
 
     def scaled(self, k: float) -> "StereoDepthNoise":
         """Every error level times ``k`` (fractions clipped to 1; the ranges are not errors)."""
@@ -116,4 +124,6 @@ def stereo_depth(depth: np.ndarray, fx: float, noise: StereoDepthNoise, rng: np.
         lo = np.float32(max(noise.min_range_m, 0.0))
         out = np.where(sp, lo + u_false * np.maximum(zt - lo, 0), out)
     out = np.where(drop | (out <= 0), np.float32(0), out).astype(np.float32)
+    if noise.median_px:
+        out = cv2.medianBlur(out, noise.median_px)
     return out, float(np.mean(out == 0))
