@@ -179,3 +179,13 @@ def test_a_sensed_map_without_a_path_is_a_recorded_failure(tiny_conf_dir, tiny_c
     assert rec["failure"]["stage"] == "map" and "path" in rec["failure"]["error"]
     assert rec["steps"] == 0 and not rec["success"] and rec["planned_path"] == []
     assert rec["closeness_m"] == pytest.approx(2.0) and rec["sensors"]["overhead"][0]["invalid_frac"] >= 0
+
+
+def test_the_cameras_median_filter_removes_isolated_false_returns():
+    z = np.full((120, 160), 3.0, dtype=np.float32)
+    raw = StereoDepthNoise(speckle=0.01, min_range_m=0.2)
+    a, _ = stereo_depth(z, 114.3, raw, np.random.default_rng(4))
+    b, _ = stereo_depth(z, 114.3, StereoDepthNoise(speckle=0.01, min_range_m=0.2, median_px=5), np.random.default_rng(4))
+    assert (a < 2.9).mean() > 0.005 and (b < 2.9).sum() == 0
+    with pytest.raises(OdgError, match="median_px"):
+        StereoDepthNoise(median_px=7)

@@ -19,7 +19,9 @@ order whichever factor is zero):
 * **Speckle.** A fraction ``speckle`` of the pixels get a false depth drawn uniformly between
   ``min_range_m`` and their true depth (a mismatch always lands nearer: a larger disparity).
 * **The camera's median filter** (``median_px`` 3 or 5; 0: off), applied last, as the OAK-D's
-  on-device post-processing does (DepthAI's ``MedianFilter.KERNEL_3x3/5x5``): it removes isolated
+  on-device post-processing does (DepthAI's ``MedianFilter.KERNEL_3x3/5x5``): on disparity, where
+  a hole (0) is the far end, so a window half in a hole moves a pixel farther, never nearer (a
+  median on depth would pull floor pixels next to a hole up into obstacles). It removes isolated
   false matches and small holes. OpenCV's ``medianBlur`` (float32 supports 3 and 5).
 """
 
@@ -124,6 +126,8 @@ def stereo_depth(depth: np.ndarray, fx: float, noise: StereoDepthNoise, rng: np.
         lo = np.float32(max(noise.min_range_m, 0.0))
         out = np.where(sp, lo + u_false * np.maximum(zt - lo, 0), out)
     out = np.where(drop | (out <= 0), np.float32(0), out).astype(np.float32)
-    if noise.median_px:
-        out = cv2.medianBlur(out, noise.median_px)
+    if noise.median_px:  # on disparity (∝ 1/z), where a hole (0) is the far end, as the device filters
+        disp = cv2.medianBlur(np.where(out > 0, np.float32(1) / np.maximum(out, np.float32(1e-6)), np.float32(0)),
+                              noise.median_px)
+        out = np.where(disp > 0, np.float32(1) / np.maximum(disp, np.float32(1e-12)), np.float32(0)).astype(np.float32)
     return out, float(np.mean(out == 0))
