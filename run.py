@@ -45,6 +45,7 @@ def _scene_or_unplanned(parts, path: int, seed: int):
     from dataclasses import replace
 
     from odg.errors import PlanningError
+    from odg.eval.episode import map_frames
 
     try:
         return parts.scene(path, episode_seed=seed), None
@@ -52,10 +53,9 @@ def _scene_or_unplanned(parts, path: int, seed: int):
         if parts.sensors is None or parts.sensors.ideal:
             raise
         scene = replace(parts, sensors=None).scene(path, episode_seed=seed)  # raises if the layout is at fault
-        sens = parts.sensors.episode(seed)  # the same draws as the failed attempt: its record
-        for frame in scene.overhead:
-            sens.overhead_frame(frame)
-        scene.sensors = sens
+        sens = parts.sensors.episode(seed)  # the same draws as the failed attempt: its record and its map
+        sensed = [sens.overhead_frame(frame) for frame in scene.overhead]
+        scene.sensors, scene.grid = sens, map_frames(sensed, scene.layout, parts.mapper)  # map.npz: the map that had no path
         return scene, {"stage": "map", "error": str(e)}
 
 

@@ -189,3 +189,16 @@ def test_the_cameras_median_filter_removes_isolated_false_returns():
     assert (a < 2.9).mean() > 0.005 and (b < 2.9).sum() == 0
     with pytest.raises(OdgError, match="median_px"):
         StereoDepthNoise(median_px=7)
+
+
+def test_an_unplanned_episode_saves_the_sensed_map(tiny_conf_dir, tiny_checkpoint, tmp_path):
+    import run as run_module
+    from odg.mapping.grid import OCCUPIED, OccupancyGrid
+
+    common = [f"hydra.searchpath=[file://{tiny_conf_dir}]", "env=tiny", f"policy.checkpoint={tiny_checkpoint}",
+              "episode.time_budget_s=1.0", "method=odg_full", "plot=false"]
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        run_module.run(compose("config", overrides=common), tmp_path / "ideal")
+        run_module.run(compose("config", overrides=common + ["sensors=overhead", "sensors.scale=4"]), tmp_path / "noisy")
+    ideal, noisy = (OccupancyGrid.load_npz(tmp_path / d / "map.npz") for d in ("ideal", "noisy"))
+    assert (noisy.grid == OCCUPIED).sum() > (ideal.grid == OCCUPIED).sum()

@@ -119,14 +119,18 @@ def build_map(world: World, mapper: Callable = overhead_occupancy,
     """Capture every overhead camera once and fuse their grids over the room (+ walls). With a
     sensor model the frames are as the real cameras would give them (noisy depth, the believed
     calibration): the map is made from those."""
-    room = world.layout.room
-    t = room.wall_thickness
-    bounds = (-t, -t, room.size[0] + t, room.size[1] + t)
     frames = [world.capture_overhead(i) for i in range(len(world.layout.overhead_cameras))]
     if sensors is not None:
         frames = [sensors.overhead_frame(f) for f in frames]
-    grids = [mapper(f.depth, f.intrinsics, f.calibration, bounds=bounds) for f in frames]
-    return frames, _fuse(grids)
+    return frames, map_frames(frames, world.layout, mapper)
+
+
+def map_frames(frames: list[DepthFrame], layout: Layout, mapper: Callable = overhead_occupancy) -> OccupancyGrid:
+    """The overhead frames' grids over the room (+ walls), fused (§3.1)."""
+    room = layout.room
+    t = room.wall_thickness
+    bounds = (-t, -t, room.size[0] + t, room.size[1] + t)
+    return _fuse([mapper(f.depth, f.intrinsics, f.calibration, bounds=bounds) for f in frames])
 
 
 def prepare_scene(
