@@ -287,9 +287,10 @@ def run_episode(
     steps = 0
     for steps in range(1, max_steps + 1):
         pose, t = odo.pose, (steps - 1) * dt  # odometry pose (known start + relative tracking, §3.3.1)
-        with clock("render"):
+        with clock("waypoint"):
             active, _ = tracker.update(pose[:2])  # active intermediate waypoint of the path
             d_hat = body_direction(pose, active)  # desired unit direction d̂ (body frame)
+        with clock("render"):  # the simulator draws the camera's frame (on a robot the camera delivers it)
             frame = sensors.onboard_frame(world.onboard_frame())
         with clock("bev_select"):
             grid = perception.update(frame.depth, pose, t)  # BEV traversability map (None: read by no stage)

@@ -8,8 +8,11 @@ from collections import defaultdict
 
 import numpy as np
 
-#: stages that make up one control cycle (physics is the simulator, not the robot's computer)
-CYCLE_STAGES = ("render", "bev_select", "replan", "encode", "sample", "control", "local_plan")
+#: stages that make up one control cycle: what the robot's computer does. ``render`` (the
+#: simulator drawing the onboard camera's frame, which a real camera delivers) and ``physics`` are
+#: the simulator's and stay out; records made before the ``waypoint`` stage existed counted the
+#: waypoint update and the render together as ``render``, inside the cycle.
+CYCLE_STAGES = ("waypoint", "bev_select", "replan", "encode", "sample", "control", "local_plan")
 
 
 class StageClock:
