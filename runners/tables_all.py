@@ -127,6 +127,7 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("procgen_val_corner/safe_margin0.05"),
     Tables("procgen_val_corner/safe_margin0.025"),
     Tables("procgen_val_corner/safe_nostatic"),
+    Tables("randobs_mppi", ("--ci",)),
     Tables("numerics/default_epyc_avx2"),
     Tables("numerics/portable_epyc_avx2"),
     Compare("compare/paper.md", "archive/v1/paper", "paper"),
