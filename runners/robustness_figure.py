@@ -26,24 +26,29 @@ def main(argv=None) -> int:
     ap.add_argument("sweep_dir", type=Path, help="sweep dir, or its records.jsonl.gz archive")
     ap.add_argument("--ideal", type=Path, action="append", default=[], help="ideal-sensor sweep dir or archive (level 0)")
     ap.add_argument("--methods", default=None, help="comma-separated methods to keep (default: all)")
+    ap.add_argument("--env", default=None, help="keep the episodes of this env only (e.g. randobs)")
     ap.add_argument("--out", type=Path, default=None)
     a = ap.parse_args(argv)
     from_archive = a.sweep_dir.is_file()
     out_dir = a.out or (a.sweep_dir.parent if from_archive else a.sweep_dir)
     with user_errors():
         from odg.analysis.results import load_sweep_records
-        from odg.analysis.robustness_sweep import aggregate, figure, level_table
+        from odg.analysis.robustness_sweep import aggregate, cause_table, figure, level_table
 
         keep = set(a.methods.split(",")) if a.methods else None
-        pick = (lambda rs: [r for r in rs if keep is None or r.get("method") in keep])
+        pick = (lambda rs: [r for r in rs if (keep is None or r.get("method") in keep)
+                            and (a.env is None or r.get("env") == a.env)])
         ideal = [r for p in a.ideal for r in pick(load_sweep_records(p))]
         agg = aggregate(pick(load_sweep_records(a.sweep_dir)), ideal)
         out_dir.mkdir(parents=True, exist_ok=True)
         agg.to_csv(out_dir / "robustness.csv", index=False)
-        (out_dir / "robustness.md").write_text(level_table(agg) + "\n")
+        causes = cause_table(pick(load_sweep_records(a.sweep_dir)))
+        (out_dir / "robustness.md").write_text(level_table(agg) + "\n\nWhy the erring-sensor episodes ended "
+                                               "(odg/analysis/robustness_sweep.py::failure_cause):\n\n" + causes + "\n")
         name = a.sweep_dir.parent.name if from_archive else a.sweep_dir.name
         figure(agg, title=f"Sensor error ({name})").savefig(out_dir / "robustness.png", dpi=110)
         print(level_table(agg))
+        print(causes)
         print(f"[robustness_figure] {out_dir / 'robustness.png'}")
     return 0
 

@@ -26,6 +26,7 @@ from odg.labels import METHOD_TEXT, ordered_methods
 from odg.render.trajectories import METHOD_COLORS, method_color
 
 FACTORS = ("onboard", "overhead", "calibration", "actuation")
+CAUSES = ("success", "no path on the sensed map", "stopped short of the goal", "time-out")
 AGG_COLUMNS = ("factor", "method", "level", "n", "clusters", "SR", "SR_lo", "SR_hi", "CR", "CR_lo", "CR_hi",
                "no_path")
 
@@ -113,4 +114,34 @@ def level_table(agg: pd.DataFrame) -> str:
     for r in agg.itertuples():
         lines.append(f"| {r.factor} | {r.method} | {r.level:g} | {r.n} | {r.SR:.2f} [{r.SR_lo:.2f}, {r.SR_hi:.2f}] | "
                      f"{r.CR:.2f} [{r.CR_lo:.2f}, {r.CR_hi:.2f}] | {r.no_path:.2f} |")
+    return "\n".join(lines)
+
+
+def failure_cause(record: dict) -> str:
+    """Why an episode ended where it did, from its record alone (:data:`CAUSES`): its sensed map
+    had no path (the mapping stage); it stopped because its odometry said the goal was reached
+    while the true position was outside the success radius (the drive's unseen slip, or the
+    map's misregistration, moved the goal it drove to); or its time ran out."""
+    if record.get("success"):
+        return "success"
+    if (record.get("failure") or {}).get("stage") == "map":
+        return "no path on the sensed map"
+    if record.get("stopped"):
+        return "stopped short of the goal"
+    return "time-out"
+
+
+def cause_table(records: list[dict]) -> str:
+    """Markdown: per method, the episodes of each cause (:func:`failure_cause`), and how many of
+    them touched something."""
+    by: dict = defaultdict(lambda: defaultdict(lambda: [0, 0]))
+    for r in records:
+        cell = by[r.get("method")][failure_cause(r)]
+        cell[0] += 1
+        cell[1] += int(bool(r.get("collided")))
+    lines = ["| method | n | " + " | ".join(CAUSES) + " |", "|---|---:|" + "---:|" * len(CAUSES)]
+    for m in ordered_methods(list(by)):
+        n = sum(v[0] for v in by[m].values())
+        cells = [f"{by[m][c][0]} ({by[m][c][1]} touched)" if by[m][c][0] else "0" for c in CAUSES]
+        lines.append(f"| {m} | {n} | " + " | ".join(cells) + " |")
     return "\n".join(lines)

@@ -1,0 +1,43 @@
+"""SR and CR against sensor-error levels (odg/analysis/robustness_sweep.py) on hand-made records."""
+
+from __future__ import annotations
+
+import pytest
+
+from odg.analysis.robustness_sweep import aggregate, cause_table, factor_and_level, failure_cause, figure
+from odg.errors import OdgError
+
+
+def _rec(method, path, success, collided=False, sensors=None, scale=1.0, **extra):
+    cfg = {"env": {"name": "randobs"}, "path": path, "seed": 0}
+    if sensors:
+        cfg["sensors"] = {"_target_": "odg.sensors.Sensors", "scale": scale, **{k: {"x": 1} for k in sensors}}
+    r = {"method": method, "env": "randobs", "path": path, "seed": 0, "success": success, "collided": collided,
+         "closeness_m": 0.2, "spl": 1.0 if success else 0.0, "config": cfg, "stopped": False}
+    if sensors:
+        r["sensors"] = {"levels": {}}
+    return {**r, **extra}
+
+
+def test_factor_level_and_cause_of_a_record():
+    assert factor_and_level(_rec("mppi", 1, True)) == ("ideal", 0.0)
+    assert factor_and_level(_rec("mppi", 1, True, sensors=["onboard"], scale=2.0)) == ("onboard", 2.0)
+    assert factor_and_level(_rec("mppi", 1, True, sensors=["onboard", "actuation"])) == ("realistic", 1.0)
+    assert failure_cause(_rec("mppi", 1, True)) == "success"
+    assert failure_cause(_rec("mppi", 1, False, failure={"stage": "map"})) == "no path on the sensed map"
+    assert failure_cause(_rec("mppi", 1, False, stopped=True)) == "stopped short of the goal"
+    assert failure_cause(_rec("mppi", 1, False)) == "time-out"
+
+
+def test_aggregate_puts_the_ideal_run_at_level_zero_of_every_factor():
+    ideal = [_rec("mppi", p, True) for p in (1, 2, 3)]
+    noisy = ([_rec("mppi", p, p != 3, p == 2, ["onboard"], 1.0) for p in (1, 2, 3)]
+             + [_rec("mppi", p, False, sensors=["actuation"], scale=2.0, failure={"stage": "map"}) for p in (1, 2, 3)])
+    agg = aggregate(noisy, ideal)
+    on = agg[(agg.factor == "onboard")].set_index("level")
+    assert on.loc[0.0, "SR"] == 1.0 and on.loc[1.0, "SR"] == pytest.approx(2 / 3) and on.loc[1.0, "CR"] == pytest.approx(1 / 3)
+    act = agg[agg.factor == "actuation"].set_index("level")
+    assert act.loc[0.0, "n"] == 3 and act.loc[2.0, "no_path"] == 1.0 and act.loc[2.0, "clusters"] == 3
+    assert figure(agg).axes and "| mppi | 6 |" in cause_table(noisy)
+    with pytest.raises(OdgError, match="no record has a sensor error"):
+        aggregate(ideal)
