@@ -50,9 +50,9 @@ def aggregate(records: list[dict], ideal: list[dict] | None = None) -> pd.DataFr
         (base[r.get("method")] if f == "ideal" else cells[(f, r.get("method"), k)]).append(r)
     if not cells:
         raise OdgError("no record has a sensor error (run +sweep=robustness, or pass its records)")
-    for f in sorted({f for f, _, _ in cells}):
-        for m, rs in base.items():
-            cells[(f, m, 0.0)] = rs
+    for f, m in sorted({(f, m) for f, m, _ in cells}):  # level 0 for the methods that ran at a level
+        if base.get(m):
+            cells[(f, m, 0.0)] = base[m]
     rows = []
     for (f, m, k), rs in cells.items():
         df = records_to_frame(rs, with_env_seed=True)
@@ -73,7 +73,7 @@ def figure(agg: pd.DataFrame, title: str = "Sensor error") -> Figure:
     """SR (top row) and CR (bottom row) against the level of each factor (columns), per method,
     mean with its 95 % CI."""
     factors = [f for f in FACTORS + ("realistic",) if f in set(agg.factor)]
-    fig = Figure(figsize=(3.4 * len(factors) + 1.0, 6.2))
+    fig = Figure(figsize=(max(6.5, 3.4 * len(factors) + 1.0), 6.2))
     FigureCanvasAgg(fig)
     methods = ordered_methods(agg.method)
     unknown = [m for m in methods if m not in METHOD_COLORS]
@@ -103,7 +103,8 @@ def figure(agg: pd.DataFrame, title: str = "Sensor error") -> Figure:
             if j == 0:
                 ax.set_ylabel("success rate SR" if col == "SR" else "collision rate CR")
     fig.axes[0].legend(loc="lower left", fontsize=7, framealpha=0.85)
-    fig.suptitle(f"{title}: mean and 95 % CI over layouts; level 0 = ideal sensors", fontsize=9)
+    fig.suptitle(f"{title}: mean and 95 % CI over layouts or (env, path) scenes; level 0 = ideal sensors",
+                 fontsize=9)
     fig.tight_layout()
     return fig
 
