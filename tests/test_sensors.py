@@ -202,3 +202,21 @@ def test_an_unplanned_episode_saves_the_sensed_map(tiny_conf_dir, tiny_checkpoin
         run_module.run(compose("config", overrides=common + ["sensors=overhead", "sensors.scale=4"]), tmp_path / "noisy")
     ideal, noisy = (OccupancyGrid.load_npz(tmp_path / d / "map.npz") for d in ("ideal", "noisy"))
     assert (noisy.grid == OCCUPIED).sum() > (ideal.grid == OCCUPIED).sum()
+
+
+def test_sensor_error_changes_the_robots_map_and_plan_not_the_world():
+    """The post-map obstacles sit on the routes planned on the ideal map whatever the sensors:
+    erring sensors change what the robot perceives and the plan it follows, never its scene."""
+    from odg.factory import build_parts
+
+    scenes = {}
+    for name, extra in (("ideal", ()), ("real", ("sensors=realistic",))):
+        scenes[name] = build_parts(_cfg("method=odg_full", "env=randobs", *extra)).scene(1, episode_seed=0)
+        scenes[name].world.close()
+    ideal, real = scenes["ideal"], scenes["real"]
+    assert len(ideal.post_map) == len(real.post_map) > 0
+    for a, b in zip(ideal.post_map, real.post_map):
+        assert np.array_equal(a.footprint(), b.footprint())
+    assert all(np.array_equal(a, b) for a, b in zip(ideal.planned, real.planned))
+    assert not np.array_equal(ideal.grid.grid, real.grid.grid)  # the robot's map is the sensed one
+    assert ideal.shortest_path_m == real.shortest_path_m

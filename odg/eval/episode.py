@@ -84,7 +84,7 @@ class Scene:
     world: World
     overhead: list[DepthFrame]
     grid: OccupancyGrid
-    planned: list[np.ndarray]  # dense planned path of every layout path
+    planned: list[np.ndarray]  # dense planned path of every layout path, on the map of ideal sensors (what lays out the world)
     segmentation: Segmentation  # of this episode's path
     post_map: list[Obstacle]
     true_free: np.ndarray  # cells the robot centre may occupy on the true scene
@@ -160,18 +160,29 @@ def prepare_scene(
         t1 = time.perf_counter()
         sens = sensors.episode(int(episode_seed))
         frames, grid = build_map(world, mapper, sens)
+        # The world (post-map obstacles on the planned routes, movers crossing them) is laid out
+        # from the plans on the map of ideal sensors, so that sensor error changes what the robot
+        # perceives, never the scene it is in; the robot follows its plan on the sensed map.
+        world_grid = grid if sens.ideal else build_map(world, mapper)[1]
         tm["mapping_s"] = time.perf_counter() - t1
         t1 = time.perf_counter()
         planned = []
         for k, p in enumerate(layout.paths, start=1):
             try:
-                planned.append(planner(grid, p.start[:2], p.goal).points)
+                planned.append(planner(world_grid, p.start[:2], p.goal).points)
             except PlanningError as e:
                 if k == path_index or layout.post_map_obstacles.random.count:
                     raise PlanningError(f"{layout.source}: path {k}: {e}") from None
                 planned.append(np.array([p.start[:2], p.goal]))  # other paths only seed obstacles
+        own = planned[path_index - 1]
+        if not sens.ideal:
+            p = layout.path(path_index)
+            try:
+                own = planner(grid, p.start[:2], p.goal).points
+            except PlanningError as e:
+                raise PlanningError(f"{layout.source}: path {path_index} on the sensed map: {e}") from None
         tm["planning_s"] = time.perf_counter() - t1
-        seg = segmenter(planned[path_index - 1])
+        seg = segmenter(own)
 
         def true_free_of(extra) -> tuple[np.ndarray, OccupancyGrid]:
             tg = scene_grid(layout, extra)
