@@ -85,13 +85,18 @@ class Aggregate:
     folder: str
     script: str
     files: tuple[str, ...]
+    extra: tuple[str, ...] = ()  # more arguments, as given
+    ideal: tuple[str, ...] = ()  # results folders whose archives go in as ``--ideal`` (robustness_figure)
+
+    def _ideal(self, root: str) -> list[str]:
+        return [a for f in self.ideal for a in ("--ideal", f"{root}/{f}/{ARCHIVE}")]
 
     def argv(self, out: Path) -> list[str]:
-        return [str(RESULTS / self.folder / ARCHIVE), "--out", str(out)]
+        return [str(RESULTS / self.folder / ARCHIVE), "--out", str(out), *self.extra, *self._ideal(str(RESULTS))]
 
     def command(self) -> str:
-        return (f"python runners/{self.script}.py docs/results/{self.folder}/{ARCHIVE} "
-                f"--out docs/results/{self.folder}")
+        return " ".join([f"python runners/{self.script}.py docs/results/{self.folder}/{ARCHIVE}",
+                         f"--out docs/results/{self.folder}", *self.extra, *self._ideal("docs/results")])
 
 
 GEO = ("--reference", "odg_plus_geo")
@@ -128,6 +133,9 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("procgen_val_corner/safe_margin0.025"),
     Tables("procgen_val_corner/safe_nostatic"),
     Tables("randobs_mppi", ("--ci",)),
+    Tables("randobs_realistic", ("--ci",)),
+    Aggregate("randobs_realistic", "robustness_figure", ("robustness.csv", "robustness.md"),
+              extra=("--env", "randobs"), ideal=("randobs_mppi", "randobs_safe", "paper_n10")),
     Tables("numerics/default_epyc_avx2"),
     Tables("numerics/portable_epyc_avx2"),
     Compare("compare/paper.md", "archive/v1/paper", "paper"),
