@@ -136,6 +136,9 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("randobs_realistic", ("--ci",)),
     Aggregate("randobs_realistic", "robustness_figure", ("robustness.csv", "robustness.md"),
               extra=("--env", "randobs"), ideal=("randobs_mppi", "randobs_safe", "paper_n10")),
+    Tables("procgen_realistic", ("--ci",)),
+    Aggregate("procgen_realistic", "robustness_figure", ("robustness.csv", "robustness.md"),
+              ideal=("procgen", "archive/v1/procgen")),  # v10's rows first; mppi (no policy) from v1's archive
     Tables("numerics/default_epyc_avx2"),
     Tables("numerics/portable_epyc_avx2"),
     Compare("compare/paper.md", "archive/v1/paper", "paper"),

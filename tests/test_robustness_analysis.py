@@ -41,3 +41,11 @@ def test_aggregate_puts_the_ideal_run_at_level_zero_of_every_factor():
     assert figure(agg).axes and "| mppi | 6 |" in cause_table(noisy)
     with pytest.raises(OdgError, match="no record has a sensor error"):
         aggregate(ideal)
+
+
+def test_level_zero_is_the_same_episodes_and_the_first_ideal_archive_wins():
+    noisy = [_rec("mppi", p, True, sensors=["onboard"]) for p in (1, 2)]
+    first = [_rec("mppi", p, p == 1) for p in (1, 2, 3)]  # path 3 did not run with erring sensors
+    later = [_rec("mppi", p, True) for p in (1, 2)]  # the same episodes from a second archive
+    zero = aggregate(noisy, first + later).set_index("level").loc[0.0]
+    assert zero["n"] == 2 and zero["SR"] == 0.5

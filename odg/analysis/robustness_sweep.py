@@ -42,10 +42,19 @@ def factor_and_level(record: dict) -> tuple[str, float]:
 
 def aggregate(records: list[dict], ideal: list[dict] | None = None) -> pd.DataFrame:
     """One row per (factor, method, level), columns :data:`AGG_COLUMNS`; ``ideal`` records (or
-    the ideal ones among ``records``) are level 0 of every factor present."""
+    the ideal ones among ``records``) are level 0 of every factor present. Of ``ideal`` only the
+    episodes that ran with erring sensors count (same method, env, path, seed; the first record
+    of each, so an archive given first wins over a later one), so that level 0 is the same
+    sample as every other level."""
     cells: dict = defaultdict(list)
     base: dict = defaultdict(list)
-    for r in list(records) + list(ideal or []):
+    key = (lambda r: (r.get("method"), r.get("env"), r.get("path"), r.get("seed")))
+    ran = {key(r) for r in records if factor_and_level(r)[0] != "ideal"}
+    matched: dict = {}
+    for r in ideal or []:
+        if key(r) in ran:
+            matched.setdefault(key(r), r)
+    for r in list(records) + list(matched.values()):
         f, k = factor_and_level(r)
         (base[r.get("method")] if f == "ideal" else cells[(f, r.get("method"), k)]).append(r)
     if not cells:
