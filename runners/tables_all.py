@@ -133,6 +133,8 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("procgen_val_corner/safe_margin0.025"),
     Tables("procgen_val_corner/safe_nostatic"),
     Tables("randobs_mppi", ("--ci",)),
+    Tables("randobs_fixed_mppi", ("--ci",)),
+    Tables("randobs_reseed_mppi", ("--ci",)),
     Tables("randobs_realistic", ("--ci",)),
     Aggregate("randobs_realistic", "robustness_figure", ("robustness.csv", "robustness.md"),
               extra=("--env", "randobs"), ideal=("randobs_mppi", "randobs_safe", "paper_n10")),
