@@ -143,6 +143,7 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
               ideal=("procgen", "archive/v1/procgen")),  # v10's rows first; mppi (no policy) from v1's archive
     Tables("numerics/default_epyc_avx2"),
     Tables("numerics/portable_epyc_avx2"),
+    Tables("numerics/default_epyc_zen3"),
     Compare("compare/paper.md", "archive/v1/paper", "paper"),
     Compare("compare/paper_n10_noobs.md", "archive/v1/paper_n10", "paper_n10", env_prefix="noobs"),
     Compare("compare/paper_n10_randobs.md", "archive/v1/paper_n10", "paper_n10", env_prefix="randobs"),
@@ -156,6 +157,7 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Compare("compare/procgen_v1_today.md", "v1_rerun/procgen", "procgen", ("v1_today", "v10")),
     Compare("compare/randobs_reseed.md", "archive/v1/randobs_reseed", "randobs_reseed"),
     Compare("numerics/default_vs_archive.md", "paper", "numerics/default_epyc_avx2", ("archive", "epyc_avx2")),
+    Compare("numerics/default_zen3_vs_archive.md", "paper", "numerics/default_epyc_zen3", ("archive", "epyc_zen3")),
     Compare("numerics/portable_vs_default.md", "numerics/default_epyc_avx2", "numerics/portable_epyc_avx2",
             ("default", "portable")),
     Compare("v1_rerun/archive_commit_replay/vs_archive.md", "archive/v1/paper_n10",
