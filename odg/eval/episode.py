@@ -67,6 +67,12 @@ class EpisodeSettings:
         if self.time_budget_s is not None and not self.time_budget_s > 0:
             raise OdgError(f"episode.time_budget_s must be > 0 (or null for the default), got {self.time_budget_s}")
 
+    def budget_s(self, shortest_path_m: float, max_v: float) -> float:
+        """The episode's time budget: ``time_budget_s``, or the default rule above."""
+        if self.time_budget_s is not None:
+            return self.time_budget_s
+        return self.budget_factor * shortest_path_m / max_v + self.budget_offset_s
+
 
 def _fuse(grids: list[OccupancyGrid]) -> OccupancyGrid:
     """Grids on one raster fused: occupied wins, any observer's free fills unknown."""
@@ -114,15 +120,15 @@ def reseeded(layout: Layout, episode_seed: int) -> Layout:
     return replace(layout, post_map_obstacles=replace(pm, random=replace(pm.random, seed=seed)))
 
 
-def build_map(world: World, mapper: Callable = overhead_occupancy,
-              sensors: SensorEpisode | None = None) -> tuple[list[DepthFrame], OccupancyGrid]:
-    """Capture every overhead camera once and fuse their grids over the room (+ walls). With a
-    sensor model the frames are as the real cameras would give them (noisy depth, the believed
-    calibration): the map is made from those."""
-    frames = [world.capture_overhead(i) for i in range(len(world.layout.overhead_cameras))]
-    if sensors is not None:
-        frames = [sensors.overhead_frame(f) for f in frames]
+def build_map(world: World, mapper: Callable = overhead_occupancy) -> tuple[list[DepthFrame], OccupancyGrid]:
+    """Capture every overhead camera once and fuse their grids over the room (+ walls)."""
+    frames = capture_overhead(world)
     return frames, map_frames(frames, world.layout, mapper)
+
+
+def capture_overhead(world: World) -> list[DepthFrame]:
+    """Every overhead camera's frame, as the simulator renders it (ideal sensors)."""
+    return [world.capture_overhead(i) for i in range(len(world.layout.overhead_cameras))]
 
 
 def map_frames(frames: list[DepthFrame], layout: Layout, mapper: Callable = overhead_occupancy) -> OccupancyGrid:
@@ -159,11 +165,13 @@ def prepare_scene(
     try:
         t1 = time.perf_counter()
         sens = sensors.episode(int(episode_seed))
-        frames, grid = build_map(world, mapper, sens)
+        raw = capture_overhead(world)
+        frames = raw if sens.ideal else [sens.overhead_frame(f) for f in raw]
+        grid = map_frames(frames, layout, mapper)
         # The world (post-map obstacles on the planned routes, movers crossing them) is laid out
         # from the plans on the map of ideal sensors, so that sensor error changes what the robot
         # perceives, never the scene it is in; the robot follows its plan on the sensed map.
-        world_grid = grid if sens.ideal else build_map(world, mapper)[1]
+        world_grid = grid if sens.ideal else map_frames(raw, layout, mapper)
         tm["mapping_s"] = time.perf_counter() - t1
         t1 = time.perf_counter()
         planned = []
@@ -245,9 +253,7 @@ class EpisodeResult:
 def unplanned_result(scene: Scene, settings: EpisodeSettings = EpisodeSettings()) -> EpisodeResult:
     """The episode of a robot that got no path (its sensed map had none): it stays at the start.
     ``scene`` is the scene on the true map, for ℓ and the budget."""
-    budget = settings.time_budget_s
-    if budget is None:
-        budget = settings.budget_factor * scene.shortest_path_m / scene.world.robot_spec.max_v + settings.budget_offset_s
+    budget = settings.budget_s(scene.shortest_path_m, scene.world.robot_spec.max_v)
     start = scene.start[None, :]
     metrics = compute_metrics(start[:, :2], scene.goal, 0, scene.shortest_path_m, settings.success_radius)
     return EpisodeResult(metrics, start.copy(), start.copy(), 0, 0.0, 0.0, budget, False, 0, {}, {})
@@ -271,9 +277,7 @@ def run_episode(
     ``observer`` gets a :class:`~odg.eval.capture.StepObservation` per cycle (video, Rerun)."""
     world = scene.world
     dt = 1.0 / settings.rate_hz
-    budget = settings.time_budget_s
-    if budget is None:
-        budget = settings.budget_factor * scene.shortest_path_m / world.robot_spec.max_v + settings.budget_offset_s
+    budget = settings.budget_s(scene.shortest_path_m, world.robot_spec.max_v)
     max_steps = max(1, int(math.ceil(budget * settings.rate_hz - 1e-9)))
     start, goal = scene.start, scene.goal
     world.spawn_robot(*start)
