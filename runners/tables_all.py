@@ -139,6 +139,9 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("randobs_realistic", ("--ci",)),
     Aggregate("randobs_realistic", "robustness_figure", ("robustness.csv", "robustness.md"),
               extra=("--env", "randobs"), ideal=("randobs_mppi", "randobs_safe", "paper_n10")),
+    # ideal -> realistic over the same episodes, per ideal archive (McNemar exact over episode pairs)
+    *(Compare(f"randobs_realistic/ideal_vs_realistic_{a}.md", a, "randobs_realistic", ("ideal", "realistic"),
+              env_prefix="randobs") for a in ("paper_n10", "randobs_safe", "randobs_mppi")),
     Tables("procgen_realistic", ("--ci",)),
     Aggregate("procgen_realistic", "robustness_figure", ("robustness.csv", "robustness.md"),
               ideal=("procgen", "archive/v1/procgen")),  # v10's rows first; mppi (no policy) from v1's archive
