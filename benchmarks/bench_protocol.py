@@ -1,29 +1,38 @@
-"""Whole-protocol wall time: the paper's 72 episodes with the joblib launcher at 1 and 2 workers.
+"""Whole-protocol wall time: the paper's 72 episodes (and a procgen slice) with the joblib launcher,
+per inference engine, at 1 and 2 workers.
 
-    python benchmarks/bench_protocol.py [--workers 1,2] [--no-scaling] [--out benchmarks/out/protocol]
+    python benchmarks/bench_protocol.py [--workers 1,2] [--engines fast[,onnx,exact,eager]]
+                                        [--slices paper[,procgen]] [--no-scaling] [--out benchmarks/out/protocol]
                                         [--reference docs/results/paper/records.jsonl.gz]
                                         [--json PATH | --update-tracked] [-- extra run.py overrides]
 
-Each worker count runs ``python run.py -m +sweep=paper hydra/launcher=joblib
-hydra.launcher.n_jobs=N`` into a fresh sweep dir (exactly what a user runs, trajectory plots
-included) and reports wall time, episodes per minute and parallel efficiency
-``T(1) / (N * T(N))``. The records of every run are compared with ``--reference``: the current
-archive of the paper protocol (``docs/results/paper/records.jsonl.gz``, the shipped policy) by
-default, or any ``results.csv`` or records archive: per metric column, how many of the 72
-episodes are identical and the largest difference. The archive was made on one machine; another
-CPU may differ in the last bits of the policy's float kernels, which the closed loop amplifies
-(docs/performance.md).
+Each slice x engine x worker count runs ``python run.py -m <slice's sweep> policy.engine=E
+hydra/launcher=joblib hydra.launcher.n_jobs=N`` into a fresh sweep dir (exactly what a user runs,
+trajectory plots included) and reports wall time, episodes per minute and parallel efficiency
+``T(1) / (N * T(N))``. The slices (``SLICES``): ``paper`` = ``+sweep=paper`` (72 episodes);
+``procgen`` = ``+sweep=procgen`` on eval offices 0-1 (6 methods x 2 offices x 3 paths = 36
+episodes). The engines run in the order given, side by side in one invocation, so their
+episodes/min are comparable (the machine's speed varies 2-3x between machines).
+
+The records of every run are compared with the slice's reference: the current archive
+(``docs/results/paper/records.jsonl.gz`` for the paper slice, or ``--reference``: any
+``results.csv`` or records archive; ``docs/results/procgen/records.jsonl.gz`` for the procgen
+slice) and, for every engine after the first, the first engine's run of the same slice and worker
+count: per metric column, how many episodes are identical and the largest difference. The
+archive was made on one machine; another CPU may differ in the last bits of the policy's float
+kernels, which the closed loop amplifies (docs/performance.md). For the paired tests between two
+engines' runs, ``python runners/compare_policies.py <out>/paper_fast_workers2 <out>/paper_onnx_workers2``.
 
 Then, unless ``--no-scaling``, how the cost of one episode grows with the policy's number of
 samples (1, 8, 32) and the onboard camera resolution (96x96, 160x120, 320x240): the same
 60-step odg_full episode on randobs in-process, with the median per-stage latency of its
 control cycles, so a user can see which stage scales with what.
 
-Last line, for scripts: ``protocol_wall_s=<s> workers=<N> efficiency=<e>`` (the largest N).
-Every printed figure also goes to ``--json`` (``benchmarks/_results.py``): ``figures.runs`` (per
-worker count: wall time, episodes, episodes/min, efficiency, the comparison with the reference),
-``figures.scaling`` (per case: episode wall time and per-stage medians) and ``figures.summary``
-(the last line).
+Last line, for scripts: ``protocol_wall_s=<s> workers=<N> efficiency=<e>`` (the paper slice, the
+first engine, the largest N). Every printed figure also goes to ``--json``
+(``benchmarks/_results.py``): ``figures.runs`` (per slice/engine/worker count: wall time,
+episodes, episodes/min, efficiency, the comparisons), ``figures.scaling`` (per case: episode wall
+time and per-stage medians) and ``figures.summary`` (the last line).
 """
 
 from __future__ import annotations
@@ -45,14 +54,26 @@ from _results import add_json_argument, check_writable, write_results  # noqa: E
 #: the paper protocol's current archive (the shipped policy; docs/results/README.md)
 DEFAULT_REFERENCE = ROOT / "docs" / "results" / "paper" / "records.jsonl.gz"
 METRICS = ["success", "closeness_m", "collided", "collisions", "spl", "path_length_m", "steps"]
+#: slice -> (run.py overrides, expected episodes, the current archive that holds the same episodes)
+SLICES = {
+    "paper": (["+sweep=paper"], 72, DEFAULT_REFERENCE),
+    # two eval offices of the 30: a command-line sweep of a key in the sweep file's params replaces
+    # its values there (Hydra's basic sweeper, the later override of a key wins)
+    "procgen": (["+sweep=procgen", "env.seed=0,1"], 36,
+                ROOT / "docs" / "results" / "procgen" / "records.jsonl.gz"),
+}
 
 
-def run_protocol(workers: int, out: Path, extra: list[str]) -> tuple[float, int]:
+def sweep_dir(out: Path, slice_: str, engine: str, workers: int) -> Path:
+    return out / f"{slice_}_{engine}_workers{workers}"
+
+
+def run_protocol(workers: int, out: Path, extra: list[str], slice_: str = "paper", engine: str = "fast") -> tuple[float, int]:
     """Wall time (s) and the number of ``[episode]`` lines of one sweep."""
-    sweep = out / f"workers{workers}"
+    sweep = sweep_dir(out, slice_, engine, workers)
     if sweep.exists():
         shutil.rmtree(sweep)  # fresh: a resumed sweep would skip every episode
-    cmd = [sys.executable, "run.py", "-m", "+sweep=paper", "hydra/launcher=joblib",
+    cmd = [sys.executable, "run.py", "-m", *SLICES[slice_][0], f"policy.engine={engine}", "hydra/launcher=joblib",
            f"hydra.launcher.n_jobs={workers}", f"hydra.sweep.dir={sweep}", *extra]
     env = dict(os.environ, WANDB_MODE="disabled")
     print(f"\n$ {' '.join(cmd[1:])}", flush=True)
@@ -61,7 +82,7 @@ def run_protocol(workers: int, out: Path, extra: list[str]) -> tuple[float, int]
     wall = time.perf_counter() - t
     if proc.returncode != 0:
         sys.stderr.write(proc.stdout[-3000:] + proc.stderr[-3000:])
-        raise SystemExit(f"protocol run with {workers} worker(s) failed (exit {proc.returncode})")
+        raise SystemExit(f"{slice_} run with engine {engine}, {workers} worker(s) failed (exit {proc.returncode})")
     n = sum(1 for line in proc.stdout.splitlines() if line.startswith("[episode]"))
     print(f"  {n} episodes in {wall:.1f} s ({n / wall * 60:.1f} episodes/min)", flush=True)
     return wall, n
@@ -92,6 +113,7 @@ def compare(new_results: Path, reference: Path) -> dict | None:
     new = _frame(new_results).set_index(key).sort_index()
     ref = _frame(reference).set_index(key).sort_index()
     common = new.index.intersection(ref.index)
+    reference = reference.resolve()
     shown = reference.relative_to(ROOT) if reference.is_relative_to(ROOT) else reference
     print(f"  vs {shown}: {len(common)} common episodes")
     out = {"reference": str(shown), "common_episodes": len(common), "columns": {}}
@@ -156,60 +178,78 @@ def main(argv=None) -> int:
         argv, extra = argv[:i], argv[i + 1:]
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", default="1,2")
+    ap.add_argument("--engines", default="fast", help="policy.engine values, comma-separated, run side by side")
+    ap.add_argument("--slices", default="paper", help=f"comma-separated, of {', '.join(SLICES)}")
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "out" / "protocol")
-    ap.add_argument("--reference", type=Path, default=DEFAULT_REFERENCE)
+    ap.add_argument("--reference", type=Path, default=DEFAULT_REFERENCE, help="the paper slice's reference")
     ap.add_argument("--no-scaling", action="store_true")
     add_json_argument(ap, __file__)
     a = ap.parse_args(argv)
     check_writable(a.json)
     workers = sorted({int(w) for w in a.workers.split(",")})
+    engines = [e for e in a.engines.split(",") if e]
+    slices = [s for s in a.slices.split(",") if s]
+    unknown = sorted(set(slices) - set(SLICES))
+    if unknown:
+        ap.error(f"unknown slice {unknown[0]!r}: choose from {', '.join(SLICES)}")
     a.out.mkdir(parents=True, exist_ok=True)
-    print(f"paper protocol (72 episodes), {os.cpu_count()} CPUs, workers {workers}, extra overrides {extra or 'none'}")
-    walls, counts, comparisons = {}, {}, {}
-    for n in workers:
-        walls[n], counts[n] = run_protocol(n, a.out, extra)
-        comparisons[n] = compare(a.out / f"workers{n}", a.reference.resolve())
-    n_max = max(workers)
-    t1 = walls.get(1)
-    print("\n  workers  wall_s  episodes/min  efficiency")
-    for n in workers:
-        eff = t1 / (n * walls[n]) if t1 else float("nan")
-        print(f"  {n:7d} {walls[n]:7.1f} {72 / walls[n] * 60:13.1f} {eff:11.2f}")
-    scale = None if a.no_scaling else scaling()
-    eff = t1 / (n_max * walls[n_max]) if t1 else float("nan")
-    print(f"protocol_wall_s={walls[n_max]:.1f} workers={n_max} efficiency={eff:.2f}")
-    write_results(a.json, __file__, protocol_figures(walls, counts, comparisons, scale, extra), args=a, argv=full_argv)
+    print(f"{os.cpu_count()} CPUs, slices {slices}, engines {engines}, workers {workers}, "
+          f"extra overrides {extra or 'none'}")
+    runs = []
+    for sl in slices:
+        _, expected, reference = SLICES[sl]
+        reference = a.reference if sl == "paper" else reference
+        for engine in engines:
+            for n in workers:
+                wall, count = run_protocol(n, a.out, extra, sl, engine)
+                run = {"slice": sl, "engine": engine, "workers": n, "wall_s": wall, "episodes": expected,
+                       "episodes_counted": count, "sweep_dir": str(sweep_dir(a.out, sl, engine, n)),
+                       "vs_reference": compare(sweep_dir(a.out, sl, engine, n), reference)}
+                if engine != engines[0]:
+                    run["vs_" + engines[0]] = compare(sweep_dir(a.out, sl, engine, n), sweep_dir(a.out, sl, engines[0], n))
+                runs.append(run)
+    figures = protocol_figures(runs, None, extra)
+    print("\n  slice    engine  workers  wall_s  episodes/min  efficiency")
+    for r in figures["runs"]:
+        eff = r["parallel_efficiency"]
+        print(f"  {r['slice']:8s} {r['engine']:7s} {r['workers']:7d} {r['wall_s']:7.1f} {r['episodes_per_min']:13.1f} "
+              f"{eff if eff is not None else float('nan'):11.2f}")
+    figures["scaling"] = None if a.no_scaling else scaling()
+    last = figures["summary"]
+    eff = last["parallel_efficiency"]
+    print(f"protocol_wall_s={last['protocol_wall_s']:.1f} workers={last['workers']} "
+          f"efficiency={eff if eff is not None else float('nan'):.2f}")
+    write_results(a.json, __file__, figures, args=a, argv=full_argv)
     return 0
 
 
-def protocol_figures(walls: dict, counts: dict, comparisons: dict, scale: list | None, extra: list[str]) -> dict:
+def protocol_figures(runs: list[dict], scale: list | None, extra: list[str]) -> dict:
     """The JSON ``figures`` of a run: what the tables above print, units in the key names
-    (``episodes_per_min`` as in the table: 72 episodes / wall time; efficiency ``T(1) / (N T(N))``,
-    null without a 1-worker run)."""
-    t1, n_max = walls.get(1), max(walls)
-    runs = {}
-    for n in sorted(walls):
-        runs[str(n)] = {
-            "workers": n,
-            "wall_s": walls[n],
-            "wall_min": walls[n] / 60,
-            "episodes_counted": counts[n],
-            "episodes_per_min": 72 / walls[n] * 60,
-            "episodes_counted_per_min": counts[n] / walls[n] * 60,
-            "parallel_efficiency": t1 / (n * walls[n]) if t1 else None,
-            "vs_reference": comparisons.get(n),
-        }
+    (``episodes_per_min``: the episodes the run printed / wall time, the slice's ``episodes`` unless
+    extra overrides changed the sweep; efficiency ``T(1) / (N T(N))`` of the
+    same slice and engine, null without its 1-worker run). ``summary``: the paper slice (else the
+    first), its first engine, the largest worker count."""
+    t1 = {(r["slice"], r["engine"]): r["wall_s"] for r in runs if r["workers"] == 1}
+    out = []
+    for r in runs:
+        t = t1.get((r["slice"], r["engine"]))
+        out.append({**r, "wall_min": r["wall_s"] / 60,
+                    "episodes_per_min": r["episodes_counted"] / r["wall_s"] * 60,
+                    "parallel_efficiency": t / (r["workers"] * r["wall_s"]) if t else None})
+    first = "paper" if any(r["slice"] == "paper" for r in out) else out[0]["slice"]
+    last = max((r for r in out if r["slice"] == first and r["engine"] == out[0]["engine"]), key=lambda r: r["workers"])
     return {
-        "episodes": 72,
         "cpu_count": os.cpu_count(),
-        "workers": sorted(walls),
+        "slices": {k: {"overrides": SLICES[k][0], "episodes": SLICES[k][1]} for k in dict.fromkeys(r["slice"] for r in runs)},
+        "engines": list(dict.fromkeys(r["engine"] for r in runs)),
+        "workers": sorted({r["workers"] for r in runs}),
         "extra_overrides": extra,
-        "runs": runs,
+        "runs": out,
         "scaling": scale,
         "summary": {  # the last printed line
-            "protocol_wall_s": walls[n_max],
-            "workers": n_max,
-            "parallel_efficiency": t1 / (n_max * walls[n_max]) if t1 else None,
+            "protocol_wall_s": last["wall_s"],
+            "workers": last["workers"],
+            "parallel_efficiency": last["parallel_efficiency"],
         },
     }
 

@@ -50,3 +50,21 @@ def test_compare_counts_identical_episodes_across_formats(tmp_path, capsys):
     assert out["columns"]["closeness_m"]["max_abs_diff"] == 0.5
     assert out["columns"]["steps"]["identical_episodes"] == 72
     assert "72 common episodes" in capsys.readouterr().out
+
+
+def test_figures_per_slice_and_engine():
+    """Efficiency pairs a run with the 1-worker run of its own slice and engine; the summary is
+    the paper slice's first engine at the most workers, whatever order the slices ran in."""
+    mod = _bench()
+    runs = [{"slice": sl, "engine": e, "workers": n, "wall_s": w, "episodes": mod.SLICES[sl][1], "episodes_counted": mod.SLICES[sl][1]}
+            for sl, e, n, w in [("procgen", "fast", 1, 100.0), ("procgen", "fast", 2, 60.0),
+                                ("paper", "fast", 1, 300.0), ("paper", "fast", 2, 200.0),
+                                ("paper", "onnx", 1, 240.0), ("paper", "onnx", 2, 150.0)]]
+    fig = mod.protocol_figures(runs, None, [])
+    eff = {(r["slice"], r["engine"], r["workers"]): r["parallel_efficiency"] for r in fig["runs"]}
+    assert eff[("paper", "onnx", 2)] == 240.0 / (2 * 150.0)
+    assert eff[("procgen", "fast", 2)] == 100.0 / (2 * 60.0)
+    assert fig["summary"] == {"protocol_wall_s": 200.0, "workers": 2, "parallel_efficiency": 0.75}
+    assert fig["runs"][0]["episodes_per_min"] == 36 / 100.0 * 60
+    assert fig["engines"] == ["fast", "onnx"] and list(fig["slices"]) == ["procgen", "paper"]
+    json.dumps(fig)  # what write_results stores
