@@ -112,6 +112,7 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("v1_rerun/paper_n10"),
     Tables("v1_rerun/procgen"),
     Tables("dynamic", ("--ci", *GEO)),
+    Aggregate("dynamic", "mover_contacts", ("mover_contacts.md",)),
     Tables("randobs_fixed", GEO),
     Tables("replan"),
     Tables("corridor"),
