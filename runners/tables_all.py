@@ -129,6 +129,7 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("barn/mapped_turtlebot4_seed0", ("--ci",)),
     Tables("barn/mapped_jackal_seed0", ("--ci",)),
     Tables("barn/unmapped_turtlebot4_seed0", ("--ci",)),
+    Tables("barn/unmapped_jackal_seed0", ("--ci",)),
     Tables("randobs_safe", ("--ci",)),
     Tables("randobs_safe_static", ("--ci",)),
     Tables("procgen_val_corner/methods"),
