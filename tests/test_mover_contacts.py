@@ -10,7 +10,7 @@ from odg.analysis.mover_contacts import CAUSES, breakdown, classify, mover_posit
 from odg.sim.movers import Crossing, Mover
 
 DT = 0.25
-TRACKER = {"memory": {"movers": {"link_m": 0.15}}}
+TRACKER = {"memory": {"movers": {}}}  # the tracker at its defaults (ObstacleMemory(movers={}))
 
 
 def _record(mover: dict, *, v: float = 0.3, config: dict | None = None, log: dict | None = None, onset: int = 8):

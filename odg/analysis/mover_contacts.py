@@ -102,7 +102,7 @@ def classify(record: dict, window: int = 8, track_tol_m: float = 0.5, stopped_mp
     odom = np.asarray(record.get("odometry") or record["trajectory"], dtype=np.float64)
     dt = float(record["sim_time_s"]) / max(1, int(record["steps"]))
     log = record.get("log") or {}
-    tracker = bool((record.get("config", {}).get("memory") or {}).get("movers"))
+    tracker = (record.get("config", {}).get("memory") or {}).get("movers") is not None  # {} is the defaults
     tracks = log.get("movers") if tracker else None  # per step: body-frame centres of the confirmed movers
     name = f"{record.get('method')} {record.get('env')} p{record.get('path')} s{record.get('seed')}"
     out = []
