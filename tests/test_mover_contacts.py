@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from odg.analysis.mover_contacts import CAUSES, breakdown, classify, mover_position
+from odg.analysis.mover_contacts import CAUSES, KIND, breakdown, classify, mover_position
+from odg.sim.movers import KIND as SIM_KIND
 from odg.sim.movers import Crossing, Mover
 
 DT = 0.25
@@ -31,6 +32,7 @@ def _mover(start, end, speed=1.0, start_t=0.0, radius=0.25):
 
 
 def test_position_follows_the_simulators_schedule():
+    assert KIND == SIM_KIND  # the contact kind the simulator records
     c = Crossing(0, (2.0, 0.0), (2.0, -1.5), (2.0, 1.5), 0.8, 1.0, 0.5, 0.0)
     m = Mover(c, robot_max_v=0.31)
     m.update(0.0, (1.5, 0.0))  # within the trigger distance: the walk is scheduled

@@ -42,8 +42,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from odg.analysis.collision_causes import Camera, visibility
-from odg.sim.movers import KIND  # the contact kind of a mover
 
+KIND = "moving_obstacle"  # a mover's contact kind in the records (odg.sim.movers.KIND; analysis reads records only)
 CAUSES = ("never_seen", "seen_no_tracker", "seen_not_tracked", "seen_tracking_unknown", "tracked_robot_stopped", "tracked_robot_moving")
 
 
