@@ -42,6 +42,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from odg.analysis.collision_causes import Camera, visibility
+from odg.planning.waypoints import body_xy
 
 KIND = "moving_obstacle"  # a mover's contact kind in the records (odg.sim.movers.KIND; analysis reads records only)
 CAUSES = ("never_seen", "seen_no_tracker", "seen_not_tracked", "seen_tracking_unknown", "tracked_robot_stopped", "tracked_robot_moving")
@@ -64,12 +65,6 @@ def disc(centre: np.ndarray, radius: float, n: int = 16) -> np.ndarray:
     """The disc as a convex polygon (n, 2) for the frustum test."""
     ang = np.linspace(0.0, 2 * math.pi, n, endpoint=False)
     return np.asarray(centre)[None, :] + radius * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
-
-
-def _world(body_xy: np.ndarray, pose) -> np.ndarray:
-    c, s = math.cos(pose[2]), math.sin(pose[2])
-    bx, by = body_xy[:, 0], body_xy[:, 1]
-    return np.stack([pose[0] + c * bx - s * by, pose[1] + s * bx + c * by], axis=-1)
 
 
 @dataclass
@@ -116,7 +111,7 @@ def classify(record: dict, window: int = 8, track_tol_m: float = 0.5, stopped_mp
             views.append(visibility(traj[s - 1], disc(centre, float(m["radius"])), float(m["height"]), cam))
             if tracked is not None:
                 est = np.asarray(tracks[s - 1] if s - 1 < len(tracks) else [], dtype=np.float64).reshape(-1, 2)
-                near = est.size and np.hypot(*(_world(est, odom[s - 1]) - centre).T).min() <= track_tol_m
+                near = est.size and np.hypot(*(est - body_xy(odom[s - 1], centre)).T).min() <= track_tol_m
                 tracked.append(bool(near))
         i = max(1, min(onset - 1, len(traj) - 1))  # the step before the onset's (a mover shoves the robot in it)
         speed = float(np.hypot(*(traj[i, :2] - traj[i - 1, :2]))) / dt
