@@ -202,13 +202,13 @@ def main(argv=None) -> int:
         for engine in engines:
             for n in workers:
                 wall, count = run_protocol(n, a.out, extra, sl, engine)
+                here = sweep_dir(a.out, sl, engine, n)
                 run = {"slice": sl, "engine": engine, "workers": n, "wall_s": wall, "episodes": expected,
-                       "episodes_counted": count, "sweep_dir": str(sweep_dir(a.out, sl, engine, n)),
-                       "vs_reference": compare(sweep_dir(a.out, sl, engine, n), reference)}
+                       "episodes_counted": count, "sweep_dir": str(here), "vs_reference": compare(here, reference)}
                 if engine != engines[0]:
-                    run["vs_" + engines[0]] = compare(sweep_dir(a.out, sl, engine, n), sweep_dir(a.out, sl, engines[0], n))
+                    run["vs_" + engines[0]] = compare(here, sweep_dir(a.out, sl, engines[0], n))
                 runs.append(run)
-    figures = protocol_figures(runs, None, extra)
+    figures = protocol_figures(runs, extra)
     print("\n  slice    engine  workers  wall_s  episodes/min  efficiency")
     for r in figures["runs"]:
         eff = r["parallel_efficiency"]
@@ -223,12 +223,13 @@ def main(argv=None) -> int:
     return 0
 
 
-def protocol_figures(runs: list[dict], scale: list | None, extra: list[str]) -> dict:
+def protocol_figures(runs: list[dict], extra: list[str]) -> dict:
     """The JSON ``figures`` of a run: what the tables above print, units in the key names
     (``episodes_per_min``: the episodes the run printed / wall time, the slice's ``episodes`` unless
     extra overrides changed the sweep; efficiency ``T(1) / (N T(N))`` of the
     same slice and engine, null without its 1-worker run). ``summary``: the paper slice (else the
-    first), its first engine, the largest worker count."""
+    first), its first engine, the largest worker count. ``scaling`` is None here: main fills it
+    in after the table is printed (the scaling runs take minutes)."""
     t1 = {(r["slice"], r["engine"]): r["wall_s"] for r in runs if r["workers"] == 1}
     out = []
     for r in runs:
@@ -245,7 +246,7 @@ def protocol_figures(runs: list[dict], scale: list | None, extra: list[str]) -> 
         "workers": sorted({r["workers"] for r in runs}),
         "extra_overrides": extra,
         "runs": out,
-        "scaling": scale,
+        "scaling": None,
         "summary": {  # the last printed line
             "protocol_wall_s": last["wall_s"],
             "workers": last["workers"],

@@ -60,7 +60,7 @@ def test_figures_per_slice_and_engine():
             for sl, e, n, w in [("procgen", "fast", 1, 100.0), ("procgen", "fast", 2, 60.0),
                                 ("paper", "fast", 1, 300.0), ("paper", "fast", 2, 200.0),
                                 ("paper", "onnx", 1, 240.0), ("paper", "onnx", 2, 150.0)]]
-    fig = mod.protocol_figures(runs, None, [])
+    fig = mod.protocol_figures(runs, [])
     eff = {(r["slice"], r["engine"], r["workers"]): r["parallel_efficiency"] for r in fig["runs"]}
     assert eff[("paper", "onnx", 2)] == 240.0 / (2 * 150.0)
     assert eff[("procgen", "fast", 2)] == 100.0 / (2 * 60.0)
