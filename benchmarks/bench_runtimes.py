@@ -5,17 +5,20 @@ fast engine's TorchScript trace, side by side.
 
 The fast engine's core (:class:`odg.policy.fast_unet._Core`: the U-Net as GEMMs) is exported
 with ``torch.onnx.export(dynamo=True)`` (the TorchScript exporter cannot export ``unfold``) and
-run by ONNX Runtime's CPU provider at three graph-optimisation levels, one thread each; the
-official conv graph (the eager ``ConditionalUnet1D``) is exported and run the same way. Calls
+run by ONNX Runtime's CPU provider at three graph-optimisation levels and by OpenVINO's CPU plugin
+(f32, ``odg.policy.openvino_unet``), one thread each; the official conv graph (the eager
+``ConditionalUnet1D``) is exported and run the same way. Calls
 are interleaved round-robin (``bench_step._interleaved``), so a machine that slows down slows
 every entry alike; ratios are against the fast core. Needs ``onnxruntime`` and ``onnxscript``
-(``pip install onnxruntime onnxscript``; not dependencies of odg). Figures and the choice:
+(``pip install onnxruntime onnxscript``; not dependencies of odg); OpenVINO's entries run where
+``openvino`` is installed. Figures and the choice:
 docs/performance.md.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import io
 import platform
 import sys
@@ -97,6 +100,16 @@ def main(argv=None) -> int:
         entries[f"onnxruntime GEMMs {level[11:].lower()}"] = (lambda s=s: s.run(None, core), lambda s=s: s.run(None, core)[0])
     s = _session(conv_onnx, "ORT_ENABLE_ALL")
     entries["onnxruntime official convs all"] = (lambda: s.run(None, official), lambda: s.run(None, official)[0])
+    versions = {"onnxruntime": ort.__version__}
+    if importlib.util.find_spec("openvino") is not None:
+        import openvino
+
+        from odg.policy.openvino_unet import openvino_model
+
+        versions["openvino"] = openvino.__version__
+        for name, graph, feed in (("openvino GEMMs", gemm_onnx, core), ("openvino official convs", conv_onnx, official)):
+            req = openvino_model(graph).create_infer_request()
+            entries[name] = (lambda r=req, f=feed: r.infer(f), lambda r=req, f=feed: np.array(r.infer(f)[0]))
     with torch.no_grad():
         diffs = {k: float(np.abs(out() - ref).max()) for k, (_, out) in entries.items()}
         ms = _interleaved({k: fn for k, (fn, _) in entries.items()}, a.repeats)
@@ -105,7 +118,7 @@ def main(argv=None) -> int:
     print(f"  {'runtime':40s} {'ms':>8s} {'/ fast':>7s}  max|diff| vs eager")
     for k in entries:
         print(f"  {k:40s} {ms[k]:8.3f} {ms[k] / base:7.3f}  {diffs[k]:.1e}")
-    write_results(a.json, __file__, {"onnxruntime": ort.__version__, "repeats": a.repeats,
+    write_results(a.json, __file__, {**versions, "repeats": a.repeats,
                                      "ms": {k: ms[k] for k in entries}, "ratio_vs_fast": {k: ms[k] / base for k in entries},
                                      "max_abs_diff_vs_eager": diffs}, args=a, argv=argv)
     return 0

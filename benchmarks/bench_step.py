@@ -180,7 +180,7 @@ def bench(model, label, repeats, frames, scene, engines):
     res = {"official_step": t["official_step"], "bev_select": t["bev_select"], "pd": t["pd"]}
     print(f"\n[{label}]  official explore.py step (replica): {res['official_step']:.2f} ms; "
           f"BEV + selection {t['bev_select']:.2f} ms, PD {t['pd'] * 1e3:.1f} us")
-    print(f"  {'engine':7s} {'encode':>8s} {'unguided':>9s} {'direction':>9s} {'goal':>8s} "
+    print(f"  {'engine':8s} {'encode':>8s} {'unguided':>9s} {'direction':>9s} {'goal':>8s} "
           f"{'cycle':>8s} {'ratio':>6s} {'guid.ovh':>8s}  max|diff| vs official")
     for name in engines:
         r = {k.split("/", 1)[1]: v for k, v in t.items() if k.startswith(name + "/")}
@@ -191,7 +191,7 @@ def bench(model, label, repeats, frames, scene, engines):
         r["guidance_overhead"] = max(
             float(np.median(raw[f"{name}/sample_{g}"] / raw[f"{name}/sample_unguided"])) - 1.0 for g in ("direction", "goal"))
         res[name] = r
-        print(f"  {name:7s} {r['encode']:8.2f} {r['sample_unguided']:9.2f} {r['sample_direction']:9.2f} "
+        print(f"  {name:8s} {r['encode']:8.2f} {r['sample_unguided']:9.2f} {r['sample_direction']:9.2f} "
               f"{r['sample_goal']:8.2f} {r['cycle']:8.2f} {r['ratio']:6.3f} {r['guidance_overhead']:8.3f}  {diffs[name]:.1e}")
     return res
 
@@ -245,7 +245,8 @@ def _model_figures(res, label, model, engines) -> dict:
 def _available(engines) -> list[str]:
     import importlib.util
 
-    return [e for e in engines if e != "onnx" or importlib.util.find_spec("onnxruntime") is not None]
+    runtime = {"onnx": "onnxruntime", "openvino": "openvino"}  # optional dependencies
+    return [e for e in engines if e not in runtime or importlib.util.find_spec(runtime[e]) is not None]
 
 
 def _realistic_sensors():
@@ -263,7 +264,7 @@ def main(argv=None) -> int:
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--checkpoint", default=str(policy_checkpoint()), help="default: policy=nomad_sim's")
     ap.add_argument("--engines", default=",".join(_available(ENGINES)), help="comma-separated subset of " + ",".join(ENGINES)
-                    + " (default: those installed; onnx needs onnxruntime)")
+                    + " (default: those installed; onnx needs onnxruntime, openvino openvino)")
     ap.add_argument("--profile", action="store_true", help="also print a torch.profiler table")
     add_json_argument(ap, __file__)
     a = ap.parse_args(argv)
@@ -300,6 +301,9 @@ def main(argv=None) -> int:
     print(f"\nheadline, the shipped checkpoint (what users run), {DEFAULT_ENGINE} engine: "
           f"cycle/official = {s['ratio']:.3f} (guidance overhead {s['guidance_overhead']:.3f}); "
           f"full-size random weights: {d['ratio']:.3f}")
+    best = min(engines, key=lambda e: sim[e]["ratio"])
+    print(f"fastest engine here, the shipped checkpoint: {best}, cycle/official = {sim[best]['ratio']:.3f} "
+          f"(full-size: {full[best]['ratio']:.3f}; target <= 0.25)")
     print(f"sensors=realistic: {sim_stage['sensors']:.2f} ms per cycle = {sim_stage['sensors'] / s['cycle']:.3f} "
           f"of the shipped checkpoint's {DEFAULT_ENGINE} cycle (target <= 0.05)")
     print(f"ratio cycle/official={d['ratio']:.3f} guidance_overhead={d['guidance_overhead']:.3f} "
@@ -319,6 +323,9 @@ def main(argv=None) -> int:
             "ratio_cycle_over_official": d["ratio"],
             "guidance_overhead_fraction": d["guidance_overhead"],
             "sim_ratio_cycle_over_official": sim[DEFAULT_ENGINE]["ratio"],
+            "fastest_engine": best,
+            "fastest_engine_sim_ratio": sim[best]["ratio"],
+            "fastest_engine_full_ratio": full[best]["ratio"],
         },
     }, args=a, argv=argv)
     return 0

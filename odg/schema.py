@@ -141,7 +141,7 @@ RULES: list[tuple[str, str, str]] = [
     ("policy.num_samples", "int >= 1", ""),
     ("policy.num_diffusion_iters", "int >= 1", ""),
     ("policy.threads", "int >= 1 | null", ""),  # torch threads (null: torch's default)
-    ("policy.engine", "one of fast, exact, eager, onnx", ""),
+    ("policy.engine", "one of fast, exact, eager, onnx, openvino", ""),
     # ---------------------------------------------------------------- robot
     ("robot.radius", "float > 0", "m"),
     ("robot.height", "float > 0", "m"),

@@ -9,7 +9,7 @@ import torch
 from torch import nn
 
 from odg.errors import OdgError
-from odg.policy.engine import make_engine
+from odg.policy.engine import ENGINES, make_engine
 from odg.policy.fast_unet import GemmUnet1D, _Conv, _Upsample
 from odg.policy.nomad import build_nomad
 from odg.policy.runtime import PolicyRunner
@@ -116,18 +116,25 @@ def test_runner_engines_agree_and_exact_matches_eager(small_model):
     assert np.allclose(out["fast"], out["eager"], atol=1e-6)
 
 
+def test_the_config_schema_offers_every_engine():
+    from odg.schema import rule_for
+
+    assert rule_for("policy.engine").choices == ENGINES
+
+
 def test_unknown_engine_is_a_one_line_error(small_model):
-    with pytest.raises(OdgError, match="policy.engine='turbo': choose one of fast, exact, eager, onnx"):
+    with pytest.raises(OdgError, match="policy.engine='turbo': choose one of fast, exact, eager, onnx, openvino"):
         make_engine(small_model, "turbo")
 
 
 @pytest.mark.slow
-def test_onnx_engine_equals_the_fast_one_to_rounding(small_model, tmp_path, monkeypatch):
-    pytest.importorskip("onnxruntime")
+@pytest.mark.parametrize("engine, runtime", [("onnx", "onnxruntime"), ("openvino", "openvino")])
+def test_runtime_engine_equals_the_fast_one_to_rounding(small_model, tmp_path, monkeypatch, engine, runtime):
+    pytest.importorskip(runtime)
     pytest.importorskip("onnxscript")
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))  # the export cache: made here, then read back
-    eng = make_engine(small_model, "onnx")
-    again = make_engine(small_model, "onnx")
+    eng = make_engine(small_model, engine)
+    again = make_engine(small_model, engine)
     assert len(list((tmp_path / "odg" / "onnx").glob("*.onnx"))) == 1
     fast = make_engine(small_model, "fast")
     with torch.no_grad():
@@ -138,3 +145,22 @@ def test_onnx_engine_equals_the_fast_one_to_rounding(small_model, tmp_path, monk
             assert torch.allclose(out, ref, atol=1e-5, rtol=1e-5), float((out - ref).abs().max())
             assert torch.equal(again("noise_pred_net", sample=a, timestep=torch.tensor(k), global_cond=c), out)
             assert torch.allclose(out, fast("noise_pred_net", sample=a, timestep=torch.tensor(k), global_cond=c), atol=1e-5)
+
+
+@pytest.mark.slow
+def test_openvino_film_rows_do_not_depend_on_what_ran_before(small_model, tmp_path, monkeypatch):
+    """The FiLM rows are computed once per context for a fixed set of timesteps, so a step's
+    output is the same in a fresh engine and in one that served other contexts first (a sweep
+    worker runs many episodes)."""
+    pytest.importorskip("openvino")
+    pytest.importorskip("onnxscript")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    used, fresh = make_engine(small_model, "openvino"), make_engine(small_model, "openvino")
+    a, c = _inputs(small_model, seed=1)
+    b, d = _inputs(small_model, seed=2)
+    with torch.no_grad():
+        for k in range(9, -1, -1):
+            used("noise_pred_net", sample=a, timestep=torch.tensor(k), global_cond=c)
+        for k in (3, 7):
+            assert torch.equal(used("noise_pred_net", sample=b, timestep=torch.tensor(k), global_cond=d),
+                               fresh("noise_pred_net", sample=b, timestep=torch.tensor(k), global_cond=d))

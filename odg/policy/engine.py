@@ -12,7 +12,9 @@ convention (``engine("noise_pred_net", sample=..., timestep=..., global_cond=...
   outputs are bit-identical (``torch.equal`` in ``tests/test_policy_engine.py``);
 * ``eager``: the modules as they are (the reference);
 * ``onnx``: ``fast`` with its U-Net run by ONNX Runtime (:mod:`odg.policy.onnx_unet`; optional
-  dependency).
+  dependency);
+* ``openvino``: ``fast`` with the same exported U-Net run by OpenVINO at f32
+  (:mod:`odg.policy.openvino_unet`; optional dependency).
 
 Measured and left alone (figures in ``benchmarks/README.md``): ``torch.jit.optimize_for_inference``
 (conv/add fusion; not bit-exact, no faster here) and trimming kernel taps that only meet zero
@@ -33,7 +35,7 @@ from odg.policy.tracing import Specialised, trace_frozen
 __all__ = ["ENGINES", "NoMaDEngine", "make_engine", "trace_frozen", "traced_noise_net", "traced_frame_encoder",
            "traced_fuse"]
 
-ENGINES = ("fast", "exact", "eager", "onnx")
+ENGINES = ("fast", "exact", "eager", "onnx", "openvino")
 
 
 class _ExplicitSwish(nn.Module):
@@ -152,13 +154,17 @@ def make_engine(model: nn.Module, name: str = "fast", num_samples: int = 8, hori
     if name == "eager":
         return NoMaDEngine(model)
     ve = model.vision_encoder
-    encoder = traced_frame_encoder(ve, image_size, channels_last=(name in ("fast", "onnx")))
+    encoder = traced_frame_encoder(ve, image_size, channels_last=(name in ("fast", "onnx", "openvino")))
     if name == "exact":
         unet = traced_noise_net(model.noise_pred_net, num_samples, horizon, action_dim, ve.obs_encoding_size)
     elif name == "onnx":
         from odg.policy.onnx_unet import OnnxUnet1D
 
         unet = OnnxUnet1D(model.noise_pred_net, num_samples=num_samples, horizon=horizon)
+    elif name == "openvino":
+        from odg.policy.openvino_unet import OpenVinoUnet1D
+
+        unet = OpenVinoUnet1D(model.noise_pred_net, num_samples=num_samples, horizon=horizon)
     else:
         unet = GemmUnet1D(model.noise_pred_net, num_samples=num_samples, horizon=horizon)
     return NoMaDEngine(model, unet, encoder, traced_fuse(ve))

@@ -207,7 +207,11 @@ class _Core(nn.Module):
 
     def forward(self, sample: torch.Tensor, temb: torch.Tensor, cond: torch.Tensor) -> torch.Tensor:
         g = torch.cat([temb.expand(cond.shape[0], -1), cond], dim=-1)
-        film = torch.addmm(self.film_b, F.mish(g), self.film_w).split(self.film_sizes, dim=1)
+        return self.body(sample, torch.addmm(self.film_b, F.mish(g), self.film_w))
+
+    def body(self, sample: torch.Tensor, film: torch.Tensor) -> torch.Tensor:
+        """The network after its FiLM GEMM: ``film`` (U, sum of the blocks' FiLM widths)."""
+        film = film.split(self.film_sizes, dim=1)
         x = sample.transpose(1, 2)
         i = 0
         skips = []

@@ -22,7 +22,7 @@ import torch
 from odg.errors import OdgError
 from odg.policy.fast_unet import GemmUnet1D
 
-__all__ = ["OnnxUnet1D", "onnx_session"]
+__all__ = ["OnnxUnet1D", "exported", "exported_core", "onnx_session"]
 
 
 def onnx_session(model_bytes: bytes, threads: int = 1):
@@ -59,21 +59,28 @@ class OnnxUnet1D(GemmUnet1D):
         except ImportError as e:
             raise OdgError(f"policy.engine=onnx needs ONNX Runtime: pip install onnxruntime onnxscript ({e.name} missing)") from None
         super().__init__(unet, num_samples=num_samples, horizon=horizon)
-        p = next(unet.parameters())
-        ex = (torch.zeros(self._traced_shape, dtype=p.dtype), self._step_embedding(0),
-              torch.zeros(1, self.core.film_w.shape[0] - self._step_embedding(0).shape[1], dtype=p.dtype))
-        self.traced = _OrtCall(onnx_session(_exported(self.core, ex)))
+        self.traced = _OrtCall(onnx_session(exported_core(self)))
+
+
+def exported_core(gemm: GemmUnet1D) -> bytes:
+    """The ONNX graph of ``gemm``'s core at its deployment shape (sample, timestep embedding,
+    one context row), from the disk cache when it is there."""
+    dtype = gemm.core.film_w.dtype
+    temb = gemm._step_embedding(0)
+    ex = (torch.zeros(gemm._traced_shape, dtype=dtype), temb,
+          torch.zeros(1, gemm.core.film_w.shape[0] - temb.shape[1], dtype=dtype))
+    return exported(gemm.core, ex, ["sample", "temb", "cond"])
 
 
 def _cache_dir() -> Path:
     return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "odg" / "onnx"
 
 
-def _exported(core: torch.nn.Module, example: tuple) -> bytes:
-    """The ONNX graph of ``core`` for ``example``'s shapes, cached on disk by the digest of its
-    weights, shapes and the torch version (the export takes ~15-40 s; every sweep worker would
-    pay it once per process)."""
-    h = hashlib.sha256(f"{torch.__version__}|{[tuple(x.shape) for x in example]}".encode())
+def exported(core: torch.nn.Module, example: tuple, names: list[str]) -> bytes:
+    """The ONNX graph of ``core`` for ``example``'s shapes (inputs ``names``, output ``eps``),
+    cached on disk by the digest of its weights, shapes, input names and the torch version (the
+    export takes ~15-40 s; every sweep worker would pay it once per process)."""
+    h = hashlib.sha256(f"{torch.__version__}|{[tuple(x.shape) for x in example]}|{names}".encode())
     for k, v in core.state_dict().items():
         h.update(k.encode())
         h.update(v.detach().contiguous().numpy().tobytes())
@@ -87,7 +94,7 @@ def _exported(core: torch.nn.Module, example: tuple) -> bytes:
     try:
         with warnings.catch_warnings(), torch.no_grad(), contextlib.redirect_stdout(io.StringIO()):
             warnings.simplefilter("ignore")
-            torch.onnx.export(core, example, f, input_names=["sample", "temb", "cond"], output_names=["eps"],
+            torch.onnx.export(core, example, f, input_names=list(names), output_names=["eps"],
                               dynamo=True, opset_version=18, verbose=False)
     finally:
         quiet.setLevel(level)

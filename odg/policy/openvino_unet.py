@@ -1,0 +1,122 @@
+"""The fast engine's U-Net (:mod:`odg.policy.fast_unet`) run by OpenVINO (``policy.engine=openvino``).
+
+* **The graph**: the fast engine's GEMM network after its FiLM GEMM (``_Core.body``), exported to
+  ONNX as :mod:`odg.policy.onnx_unet` exports (same exporter, same on-disk cache), compiled by
+  OpenVINO's CPU plugin on one thread.
+* **The FiLM rows once per context**: every residual block's FiLM condition depends only on the
+  timestep and the context, not on the noisy sample, so the rows of all ``FILM_STEPS`` timesteps
+  are one GEMM when a new context arrives (once per control cycle), not one per denoising step.
+  Those weights are 18 % of the U-Net's, and on a CPU these small forwards are bound by reading
+  the weights (measured: the body alone is 0.23 ms of 3.5 ms faster). The set of rows is fixed
+  (timesteps 0 .. FILM_STEPS-1, whatever was called before), so a record does not depend on which
+  episodes a worker ran first.
+* **No CPU pinning** (``_CONFIG``): pinned, two sweep workers run on one core.
+* **f32 pinned**: OpenVINO's CPU default inference precision is bf16 wherever the CPU has it
+  (AVX-512 bf16, AMX), which would move the predicted noise by ~1e-2 instead of float rounding's
+  ~1e-6.
+
+Equal to the eager model to float rounding (``tests/test_policy_engine.py``); measured side by
+side with the other runtimes in ``benchmarks/bench_runtimes.py`` and ``bench_step.py``
+(docs/performance.md). OpenVINO is optional: ``pip install openvino onnxscript`` (the
+``openvino`` extra).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+from odg.errors import OdgError
+from odg.policy.fast_unet import GemmUnet1D
+from odg.policy.onnx_unet import exported
+
+__all__ = ["FILM_STEPS", "OpenVinoUnet1D", "openvino_model"]
+
+FILM_STEPS = 10  # NoMaD's DDPM timesteps (conf/policy num_diffusion_iters): the FiLM rows precomputed per context
+
+# f32 kept exact (no bf16 / fp16 down-conversion), one stream and one thread per process (a sweep
+# runs one single-threaded episode per worker, as policy.threads=1 does for torch), and no CPU
+# pinning: OpenVINO pins its thread to a core by default, every process to the same first core, so
+# two sweep workers shared one core (measured: 71-72 ms per sampling in each of two processes
+# pinned, 34-35 ms unpinned, on 2 cores)
+_CONFIG = {"INFERENCE_PRECISION_HINT": "f32", "PERFORMANCE_HINT": "LATENCY", "NUM_STREAMS": 1, "ENABLE_CPU_PINNING": False}
+
+
+def openvino_model(model_bytes: bytes, threads: int = 1):
+    """``model_bytes`` (an ONNX graph) compiled for OpenVINO's CPU plugin on ``threads`` threads."""
+    import openvino as ov
+
+    core = ov.Core()
+    return core.compile_model(core.read_model(model=model_bytes, weights=b""), "CPU",
+                              {**_CONFIG, "INFERENCE_NUM_THREADS": int(threads)})
+
+
+class _Body(nn.Module):
+    def __init__(self, core: nn.Module) -> None:
+        super().__init__()
+        self.core = core
+
+    def forward(self, sample: torch.Tensor, film: torch.Tensor) -> torch.Tensor:
+        return self.core.body(sample, film)
+
+
+class _OvCall:
+    """One infer request, its input buffers bound once: each call copies the small inputs into the
+    request's own tensors and runs it without argument dispatch (OpenVINO's dispatcher costs
+    ~0.3 ms per call, 7 % of the forward)."""
+
+    def __init__(self, compiled, names: tuple[str, ...]) -> None:
+        self.request = compiled.create_infer_request()
+        self.inputs = [self.request.get_tensor(n).data for n in names]
+        self.output = self.request.get_output_tensor(0)
+
+    def __call__(self, *xs: torch.Tensor) -> torch.Tensor:
+        for buf, x in zip(self.inputs, xs):
+            np.copyto(buf, x.numpy())
+        self.request.infer()
+        # the output is the request's own buffer, overwritten by the next call: copy it out
+        return torch.from_numpy(self.output.data.copy())
+
+
+class OpenVinoUnet1D(GemmUnet1D):
+    """:class:`GemmUnet1D` whose deployment-shape call (one context for every sample) runs the
+    network after its FiLM GEMM in OpenVINO, with the FiLM rows computed once per context; other
+    shapes, contexts and grad-enabled calls as in the parent."""
+
+    def __init__(self, unet, num_samples: int = 8, horizon: int = 8) -> None:
+        try:
+            import onnxscript  # noqa: F401
+            import openvino  # noqa: F401
+        except ImportError as e:
+            raise OdgError(f"policy.engine=openvino needs OpenVINO: pip install openvino onnxscript ({e.name} missing)") from None
+        super().__init__(unet, num_samples=num_samples, horizon=horizon)
+        core = self.core
+        film = torch.zeros(1, core.film_w.shape[1], dtype=core.film_w.dtype)
+        graph = exported(_Body(core), (torch.zeros(self._traced_shape, dtype=film.dtype), film), ["sample", "film"])
+        self.body = _OvCall(openvino_model(graph), ("sample", "film"))
+        self._film_cond: torch.Tensor | None = None
+        self._films: torch.Tensor | None = None
+
+    @torch.no_grad()
+    def _film(self, k: int, cond: torch.Tensor) -> torch.Tensor:
+        """FiLM row (1, W) of timestep ``k`` for the context ``cond`` (1, Dc)."""
+        core = self.core
+        if not 0 <= k < FILM_STEPS:
+            return torch.addmm(core.film_b, F.mish(torch.cat([self._step_embedding(k), cond], 1)), core.film_w)
+        if self._film_cond is None or not torch.equal(cond, self._film_cond):
+            temb = torch.cat([self._step_embedding(j) for j in range(FILM_STEPS)])
+            g = torch.cat([temb, cond.expand(FILM_STEPS, -1)], 1)
+            self._films = torch.addmm(core.film_b, F.mish(g), core.film_w)
+            self._film_cond = cond.clone()
+        return self._films[k:k + 1]
+
+    def __call__(self, sample: torch.Tensor, timestep, global_cond: torch.Tensor) -> torch.Tensor:
+        if (torch.is_grad_enabled() or tuple(sample.shape) != self._traced_shape
+                or (torch.is_tensor(timestep) and timestep.numel() != 1)):
+            return super().__call__(sample, timestep, global_cond)
+        cond = global_cond[:1]
+        if global_cond.shape[0] > 1 and not bool((global_cond == cond).all()):
+            return super().__call__(sample, timestep, global_cond)
+        return self.body(sample, self._film(int(timestep), cond))
