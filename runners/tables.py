@@ -67,6 +67,9 @@ def main(argv=None) -> int:
                     help="only the records of envs whose name starts with PREFIX (e.g. randobs)")
     ap.add_argument("--methods", default=None, metavar="A,B,...",
                     help="only the records of these methods (comma-separated)")
+    ap.add_argument("--with", dest="also", action="append", default=[], type=Path, metavar="RECORDS",
+                    help="also the records of this sweep dir or archive (repeatable: e.g. a block's other seed, "
+                         "archived apart); an episode in two inputs is an error")
     ap.add_argument("--wandb", action="store_true",
                     help="also log results.csv as a wandb table (offline unless WANDB_MODE=online)")
     args = ap.parse_args(argv)
@@ -80,7 +83,8 @@ def main(argv=None) -> int:
         except OdgError:
             _print_progress(args.sweep_dir)  # a sweep that has no record yet: still say what it expects
             raise
-        subset = bool(args.env_prefix) or args.methods is not None
+        records = _with_more(records, args.also)
+        subset = bool(args.env_prefix) or args.methods is not None or bool(args.also)
         if subset:  # a part of the sweep: its progress against the whole sweep would say "incomplete"
             records, progress = _select(records, args.env_prefix, args.methods), None
         else:
@@ -116,6 +120,26 @@ def main(argv=None) -> int:
         if args.wandb:
             _log_wandb(df, sweep)
     return 0
+
+
+def _with_more(records: list[dict], more: list[Path]) -> list[dict]:
+    """``records`` and those of each of ``more`` (sweep dirs or archives); one line naming the
+    episode when an episode (method, env, path, seed) is in two of them."""
+    from odg.analysis.results import load_sweep_records
+
+    if not more:
+        return records
+    key = lambda r: (r.get("method"), r.get("env"), r.get("path"), r.get("seed"))  # noqa: E731
+    seen = {key(r) for r in records}
+    out = list(records)
+    for src in more:
+        for r in load_sweep_records(src):
+            if key(r) in seen:
+                m, e, p, s = key(r)
+                raise OdgError(f"--with {src}: episode {m} {e} path={p} seed={s} is in an input already")
+            seen.add(key(r))
+            out.append(r)
+    return out
 
 
 def _select(records: list[dict], env_prefix: str = "", methods: str | None = None) -> list[dict]:

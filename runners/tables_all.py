@@ -39,14 +39,17 @@ class Tables:
     folder: str
     args: tuple[str, ...] = ()
     records: str | None = None
+    also: tuple[str, ...] = ()  # folders whose archives join the records (``--with``): a block's other seed
 
     def argv(self, out: Path) -> list[str]:
         src = RESULTS / (self.records or f"{self.folder}/{ARCHIVE}")
-        return [str(src), "--out", str(out), *self.args]
+        more = [a for f in self.also for a in ("--with", str(RESULTS / f / ARCHIVE))]
+        return [str(src), "--out", str(out), *self.args, *more]
 
     def command(self) -> str:
         src = f"docs/results/{self.records or f'{self.folder}/{ARCHIVE}'}"
-        return " ".join(["python runners/tables.py", src, "--out", f"docs/results/{self.folder}", *self.args])
+        more = [a for f in self.also for a in ("--with", f"docs/results/{f}/{ARCHIVE}")]
+        return " ".join(["python runners/tables.py", src, "--out", f"docs/results/{self.folder}", *self.args, *more])
 
 
 @dataclass(frozen=True)

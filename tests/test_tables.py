@@ -169,3 +169,30 @@ def test_runner_env_and_method_filters(tmp_path, capsys):
     with pytest.raises(SystemExit) as e:  # nothing left: one line, exit 2 (odg.cli.user_errors)
         run([str(arch), "--out", str(tmp_path / "b"), "--methods", "no_such_method"])
     assert e.value.code == 2 and "no record left" in capsys.readouterr().err
+
+
+def test_runner_with_a_second_archive(tmp_path, capsys):
+    """--with RECORDS: a block archived per seed is tabled as one; an episode in both is a one-line error."""
+    import gzip
+    import json
+    from pathlib import Path
+
+    arch = Path(__file__).resolve().parents[1] / "docs/results/archive/v1/paper/records.jsonl.gz"
+    lines = gzip.open(arch, "rt").read().splitlines()
+    seed0, rest = tmp_path / "seed0.jsonl.gz", tmp_path / "rest.jsonl.gz"
+    for path, keep in ((seed0, lambda r: r["seed"] == 0), (rest, lambda r: r["seed"] != 0)):
+        with gzip.open(path, "wt") as f:
+            f.write("\n".join(ln for ln in lines if keep(json.loads(ln))) + "\n")
+    run = _tables_runner()
+    assert run([str(seed0), "--out", str(tmp_path / "a"), "--with", str(rest)]) == 0
+    both = read_results_csv(tmp_path / "a" / "results.csv")
+    assert len(both) == 72 and set(both["seed"]) == {0, 1, 2}
+    assert (tmp_path / "a" / "table_randobs.md").read_text() == _tables_of(run, arch, tmp_path / "b")
+    with pytest.raises(SystemExit) as e:
+        run([str(seed0), "--out", str(tmp_path / "c"), "--with", str(seed0)])
+    assert e.value.code == 2 and "is in an input already" in capsys.readouterr().err
+
+
+def _tables_of(run, arch, out) -> str:
+    assert run([str(arch), "--out", str(out)]) == 0
+    return (out / "table_randobs.md").read_text()
