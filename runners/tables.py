@@ -124,20 +124,18 @@ def main(argv=None) -> int:
 
 def _with_more(records: list[dict], more: list[Path]) -> list[dict]:
     """``records`` and those of each of ``more`` (sweep dirs or archives); one line naming the
-    episode when an episode (method, env, path, seed) is in two of them."""
-    from odg.analysis.results import load_sweep_records
+    episode when an episode (``odg.analysis.results.episode_key``) is in two of them."""
+    from odg.analysis.results import episode_key, load_sweep_records
 
-    if not more:
-        return records
-    key = lambda r: (r.get("method"), r.get("env"), r.get("path"), r.get("seed"))  # noqa: E731
-    seen = {key(r) for r in records}
+    seen = {episode_key(r) for r in records}
     out = list(records)
     for src in more:
         for r in load_sweep_records(src):
-            if key(r) in seen:
-                m, e, p, s = key(r)
-                raise OdgError(f"--with {src}: episode {m} {e} path={p} seed={s} is in an input already")
-            seen.add(key(r))
+            k = episode_key(r)
+            if k in seen:
+                raise OdgError(f"--with {src}: episode {r['method']} {r['env']} path={r['path']} seed={r['seed']} "
+                               "is in an input already")
+            seen.add(k)
             out.append(r)
     return out
 

@@ -117,11 +117,8 @@ def replay_agreement(before: list[dict], after: list[dict]) -> list[ReplayAgreem
     """Per method, the episodes of two record lists paired on (env, layout seed, path, seed)."""
     import numpy as np
 
-    from odg.analysis.results import env_seed_of
+    from odg.analysis.results import episode_key as key
     from odg.labels import ordered_methods
-
-    def key(r):
-        return r["method"], r["env"], env_seed_of(r), r["path"], r["seed"]
 
     a = {key(r): r for r in before}
     out = []

@@ -55,6 +55,11 @@ def env_seed_of(record: dict):
     return seed if isinstance(seed, int) and not isinstance(seed, bool) else None
 
 
+def episode_key(record: dict) -> tuple:
+    """What names one episode of a record set: (method, env, layout seed, path, seed)."""
+    return record["method"], record["env"], env_seed_of(record), record["path"], record["seed"]
+
+
 #: config keys that define the *method* (or do not change the episode): everything else in an
 #: episode's config is its condition, which paired comparisons must hold equal. A dotted key is a
 #: sub-node: the onboard BEV (``mapper.bev``) is the method's local perception (odg_plus_geo

@@ -206,8 +206,12 @@ class _Core(nn.Module):
         self.film_sizes = [lin.out_features for lin in lins]
 
     def forward(self, sample: torch.Tensor, temb: torch.Tensor, cond: torch.Tensor) -> torch.Tensor:
-        g = torch.cat([temb.expand(cond.shape[0], -1), cond], dim=-1)
-        return self.body(sample, torch.addmm(self.film_b, F.mish(g), self.film_w))
+        return self.body(sample, self.film(temb.expand(cond.shape[0], -1), cond))
+
+    def film(self, temb: torch.Tensor, cond: torch.Tensor) -> torch.Tensor:
+        """Every block's FiLM condition, one GEMM: rows of step embeddings (N, Dt) and contexts
+        (N, Dc) -> (N, sum of the blocks' FiLM widths)."""
+        return torch.addmm(self.film_b, F.mish(torch.cat([temb, cond], dim=-1)), self.film_w)
 
     def body(self, sample: torch.Tensor, film: torch.Tensor) -> torch.Tensor:
         """The network after its FiLM GEMM: ``film`` (U, sum of the blocks' FiLM widths)."""
@@ -257,7 +261,16 @@ class GemmUnet1D:
         ex = (torch.zeros(num_samples, horizon, action_dim, dtype=p.dtype, device=p.device),
               self._step_embedding(0), torch.zeros(1, cond_dim, dtype=p.dtype, device=p.device))
         self._traced_shape = tuple(ex[0].shape)
-        self.traced = trace_frozen(self.core, ex)
+        self.traced = self._deployment(ex)
+
+    def _deployment(self, example: tuple):
+        """The call ``(sample, temb, cond) -> eps`` of the deployment shape (``example``): the core
+        traced. A runtime engine returns its own (:mod:`odg.policy.onnx_unet`)."""
+        return trace_frozen(self.core, example)
+
+    def _deployed(self, sample: torch.Tensor, k: int, cond: torch.Tensor) -> torch.Tensor:
+        """eps at the deployment shape with one context row (what a sampling step calls)."""
+        return self.traced(sample, self._step_embedding(k), cond)
 
     @torch.no_grad()
     def _step_embedding(self, k: int) -> torch.Tensor:
@@ -271,12 +284,11 @@ class GemmUnet1D:
             return self.eager(sample, timestep, global_cond=global_cond)
         if torch.is_tensor(timestep) and timestep.numel() != 1:
             return self.eager(sample, timestep, global_cond=global_cond)
-        temb = self._step_embedding(int(timestep))
         cond = global_cond
         if cond.shape[0] > 1 and bool((cond == cond[:1]).all()):
             cond = cond[:1]
         if tuple(sample.shape) == self._traced_shape and cond.shape[0] == 1:
-            return self.traced(sample, temb, cond)
+            return self._deployed(sample, int(timestep), cond)
         if cond.shape[0] not in (1, sample.shape[0]):
             return self.eager(sample, timestep, global_cond=global_cond)
-        return self.core(sample, temb, cond)
+        return self.core(sample, self._step_embedding(int(timestep)), cond)

@@ -22,7 +22,7 @@ import torch
 from odg.errors import OdgError
 from odg.policy.fast_unet import GemmUnet1D
 
-__all__ = ["OnnxUnet1D", "exported", "exported_core", "onnx_session"]
+__all__ = ["OnnxUnet1D", "exported", "onnx_session"]
 
 
 def onnx_session(model_bytes: bytes, threads: int = 1):
@@ -59,17 +59,9 @@ class OnnxUnet1D(GemmUnet1D):
         except ImportError as e:
             raise OdgError(f"policy.engine=onnx needs ONNX Runtime: pip install onnxruntime onnxscript ({e.name} missing)") from None
         super().__init__(unet, num_samples=num_samples, horizon=horizon)
-        self.traced = _OrtCall(onnx_session(exported_core(self)))
 
-
-def exported_core(gemm: GemmUnet1D) -> bytes:
-    """The ONNX graph of ``gemm``'s core at its deployment shape (sample, timestep embedding,
-    one context row), from the disk cache when it is there."""
-    dtype = gemm.core.film_w.dtype
-    temb = gemm._step_embedding(0)
-    ex = (torch.zeros(gemm._traced_shape, dtype=dtype), temb,
-          torch.zeros(1, gemm.core.film_w.shape[0] - temb.shape[1], dtype=dtype))
-    return exported(gemm.core, ex, ["sample", "temb", "cond"])
+    def _deployment(self, example: tuple) -> _OrtCall:
+        return _OrtCall(onnx_session(exported(self.core, example, ["sample", "temb", "cond"])))
 
 
 def _cache_dir() -> Path:

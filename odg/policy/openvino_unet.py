@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import numpy as np
 import torch
-import torch.nn.functional as F
 from torch import nn
 
 from odg.errors import OdgError
@@ -91,32 +90,25 @@ class OpenVinoUnet1D(GemmUnet1D):
             import openvino  # noqa: F401
         except ImportError as e:
             raise OdgError(f"policy.engine=openvino needs OpenVINO: pip install openvino onnxscript ({e.name} missing)") from None
-        super().__init__(unet, num_samples=num_samples, horizon=horizon)
-        core = self.core
-        film = torch.zeros(1, core.film_w.shape[1], dtype=core.film_w.dtype)
-        graph = exported(_Body(core), (torch.zeros(self._traced_shape, dtype=film.dtype), film), ["sample", "film"])
-        self.body = _OvCall(openvino_model(graph), ("sample", "film"))
         self._film_cond: torch.Tensor | None = None
         self._films: torch.Tensor | None = None
+        super().__init__(unet, num_samples=num_samples, horizon=horizon)
+
+    def _deployment(self, example: tuple) -> _OvCall:
+        film = torch.zeros(1, self.core.film_w.shape[1], dtype=self.core.film_w.dtype)
+        graph = exported(_Body(self.core), (torch.zeros_like(example[0]), film), ["sample", "film"])
+        return _OvCall(openvino_model(graph), ("sample", "film"))
+
+    def _deployed(self, sample: torch.Tensor, k: int, cond: torch.Tensor) -> torch.Tensor:
+        return self.traced(sample, self._film(k, cond))
 
     @torch.no_grad()
     def _film(self, k: int, cond: torch.Tensor) -> torch.Tensor:
         """FiLM row (1, W) of timestep ``k`` for the context ``cond`` (1, Dc)."""
-        core = self.core
         if not 0 <= k < FILM_STEPS:
-            return torch.addmm(core.film_b, F.mish(torch.cat([self._step_embedding(k), cond], 1)), core.film_w)
+            return self.core.film(self._step_embedding(k), cond)
         if self._film_cond is None or not torch.equal(cond, self._film_cond):
             temb = torch.cat([self._step_embedding(j) for j in range(FILM_STEPS)])
-            g = torch.cat([temb, cond.expand(FILM_STEPS, -1)], 1)
-            self._films = torch.addmm(core.film_b, F.mish(g), core.film_w)
+            self._films = self.core.film(temb, cond.expand(FILM_STEPS, -1))
             self._film_cond = cond.clone()
         return self._films[k:k + 1]
-
-    def __call__(self, sample: torch.Tensor, timestep, global_cond: torch.Tensor) -> torch.Tensor:
-        if (torch.is_grad_enabled() or tuple(sample.shape) != self._traced_shape
-                or (torch.is_tensor(timestep) and timestep.numel() != 1)):
-            return super().__call__(sample, timestep, global_cond)
-        cond = global_cond[:1]
-        if global_cond.shape[0] > 1 and not bool((global_cond == cond).all()):
-            return super().__call__(sample, timestep, global_cond)
-        return self.body(sample, self._film(int(timestep), cond))
