@@ -148,6 +148,7 @@ RULES: list[tuple[str, str, str]] = [
     ("robot.mass", "float > 0", "kg"),
     ("robot.max_v", "float > 0", "m/s"),
     ("robot.max_w", "float > 0", "rad/s"),
+    ("robot.footprint", "float[2] > 0 | null", "m"),  # box body (length, width); null: the radius cylinder
     # ---------------------------------------------------------------- onboard camera
     ("camera.width", "int >= 1", "px"),
     ("camera.height", "int >= 1", "px"),

@@ -6,6 +6,7 @@ eval drive when given no robot) is conf/robot's TurtleBot 4."""
 from __future__ import annotations
 
 import inspect
+import math
 from pathlib import Path
 
 import pytest
@@ -39,3 +40,39 @@ def test_planner_and_replanner_take_the_robots_radius(robot):
         cfg = compose("config", overrides=["method=odg_replan", f"robot={robot}"])
     assert cfg.planner.robot_radius == cfg.replanner.robot_radius == cfg.robot.radius
     assert instantiate(cfg.robot).radius == cfg.robot.radius
+
+
+JACKAL_BOX = CONF / "robot" / "jackal_box.yaml"
+
+
+def test_a_footprint_makes_the_simulated_body_that_box_and_the_radius_stays_the_planning_disc():
+    spec = instantiate(OmegaConf.load(JACKAL_BOX))
+    assert spec.footprint == (0.508, 0.430) and hash(spec)  # a tuple, not Hydra's ListConfig
+    from odg.sim.layout import parse_layout
+    from odg.sim.world import World
+
+    # a 0.15 m cylinder (BARN's) whose surface is 0.24 m from the robot's centre along +y
+    room = {"name": "box_room", "room": {"size": [3.0, 3.0], "wall_height": 1.0},
+            "post_map_obstacles": {"fixed": [{"kind": "bin", "center": [1.5, 1.5 + 0.24 + 0.075],
+                                              "radius": 0.075, "height": 0.5}]},
+            "paths": [{"start": [0.5, 0.5, 0], "goal": [2.5, 2.5]}]}
+    layout = parse_layout(room, "test")
+    clearance = {}
+    for yaw_deg in (0.0, 90.0):  # facing +x: the cylinder is beside the box; facing +y: ahead of it
+        with World(layout, robot=spec) as world:
+            world.spawn_robot(1.5, 1.5, math.radians(yaw_deg))
+            world.add_post_map_obstacles(list(layout.post_map_obstacles.fixed))
+            shape = world.bc.getCollisionShapeData(world.robot_id, -1)[0]
+            assert shape[2] == world.bc.GEOM_BOX
+            assert shape[3][:2] == pytest.approx((0.508, 0.430))  # full extents
+            clearance[yaw_deg] = float(world.post_map_clearance()[0])
+    # the box reaches 0.215 m sideways and 0.254 m ahead; the 0.25 m disc would say 0.24 - 0.25 < 0
+    assert clearance[0.0] == pytest.approx(0.24 - 0.215, abs=2e-3)
+    assert clearance[90.0] == pytest.approx(0.24 - 0.254, abs=2e-3)
+
+
+def test_robots_without_a_footprint_keep_their_cylinder():
+    assert RobotSpec().footprint is None
+    for name in ROBOTS:
+        spec = instantiate(OmegaConf.load(CONF / "robot" / f"{name}.yaml"))
+        assert (spec.footprint is None) == (name != "jackal_box")

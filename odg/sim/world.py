@@ -75,13 +75,23 @@ class OnboardCameraSpec:
 
 @dataclass(frozen=True)
 class RobotSpec:
-    """TurtleBot 4-like differential drive body."""
+    """Differential drive body (default: the TurtleBot 4).
+
+    ``radius`` is the disc the stack plans, inflates and checks with (planner, BEV, replanner,
+    the true-scene raster of l). ``footprint`` (length along x, width; m) makes the simulated body
+    a box of that size instead of the ``radius`` cylinder, so contacts are the box's: the disc is
+    then a planning parameter, not the body (conf/robot/jackal_box.yaml)."""
 
     radius: float = 0.17
     height: float = 0.35
     mass: float = 3.3
     max_v: float = 0.31
     max_w: float = 1.9
+    footprint: tuple[float, float] | None = None
+
+    def __post_init__(self):
+        if self.footprint is not None:  # Hydra passes a ListConfig; keep the spec hashable
+            object.__setattr__(self, "footprint", tuple(float(v) for v in self.footprint))
 
 
 def _rot_z(a: float) -> np.ndarray:
@@ -343,8 +353,13 @@ class World:
     # ------------------------------------------------------------------ robot
     def spawn_robot(self, x: float, y: float, yaw: float) -> None:
         r = self.robot_spec
-        col = self.bc.createCollisionShape(p.GEOM_CYLINDER, radius=r.radius, height=r.height)
-        vis = self.bc.createVisualShape(p.GEOM_CYLINDER, radius=r.radius, length=r.height, rgbaColor=[0.1, 0.1, 0.1, 1])
+        if r.footprint is None:
+            col = self.bc.createCollisionShape(p.GEOM_CYLINDER, radius=r.radius, height=r.height)
+            vis = self.bc.createVisualShape(p.GEOM_CYLINDER, radius=r.radius, length=r.height, rgbaColor=[0.1, 0.1, 0.1, 1])
+        else:
+            half = [r.footprint[0] / 2, r.footprint[1] / 2, r.height / 2]
+            col = self.bc.createCollisionShape(p.GEOM_BOX, halfExtents=half)
+            vis = self.bc.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=[0.1, 0.1, 0.1, 1])
         self.robot_id = self.bc.createMultiBody(
             r.mass, col, vis, [x, y, r.height / 2 + 0.002], self.bc.getQuaternionFromEuler([0, 0, yaw]))
         self.bc.changeDynamics(self.robot_id, -1, lateralFriction=0.0, spinningFriction=0.0, rollingFriction=0.0)
