@@ -352,14 +352,14 @@ class World:
 
     # ------------------------------------------------------------------ robot
     def spawn_robot(self, x: float, y: float, yaw: float) -> None:
-        r = self.robot_spec
+        r, rgba = self.robot_spec, [0.1, 0.1, 0.1, 1]
         if r.footprint is None:
             col = self.bc.createCollisionShape(p.GEOM_CYLINDER, radius=r.radius, height=r.height)
-            vis = self.bc.createVisualShape(p.GEOM_CYLINDER, radius=r.radius, length=r.height, rgbaColor=[0.1, 0.1, 0.1, 1])
+            vis = self.bc.createVisualShape(p.GEOM_CYLINDER, radius=r.radius, length=r.height, rgbaColor=rgba)
         else:
             half = [r.footprint[0] / 2, r.footprint[1] / 2, r.height / 2]
             col = self.bc.createCollisionShape(p.GEOM_BOX, halfExtents=half)
-            vis = self.bc.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=[0.1, 0.1, 0.1, 1])
+            vis = self.bc.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=rgba)
         self.robot_id = self.bc.createMultiBody(
             r.mass, col, vis, [x, y, r.height / 2 + 0.002], self.bc.getQuaternionFromEuler([0, 0, yaw]))
         self.bc.changeDynamics(self.robot_id, -1, lateralFriction=0.0, spinningFriction=0.0, rollingFriction=0.0)
