@@ -11,7 +11,11 @@ defaults:
   - _self_
 method:
   name: odg_people
+mapper:
+  bev:
+    tall_m: 1.0   # obstacle points this high mark a cell tall: a standing person (post-map boxes and bins are <= 0.8 m)
 memory:
+  hidden: true
   movers:
     floor_window_s: 1.0
     link_m: 0.15
@@ -27,3 +31,10 @@ memory:
     max_radius: 0.4
 execution:
   yield_m: 1.0
+  # slow to caution_v while >= caution_min_cells remembered obstacle cells off the overhead map,
+  # unobserved this frame, lie within caution_m and caution_deg of the heading (a person seen
+  # standing who may walk on out of the 70 deg view); needs memory.hidden
+  caution_v: 0.1
+  caution_m: 2.0
+  caution_deg: 110.0
+  caution_min_cells: 3

@@ -109,9 +109,13 @@ class GuidedPolicy:
             if turn:
                 v, w = 0.0, math.copysign(self.max_w, wp[1])
             movers = None if inputs.bev is None else inputs.bev.movers_xy
+            caution = inputs.bev is not None and self.execution.cautious(inputs.bev.hidden_xy)
+            log = {} if self.execution.caution_v is None else {"caution": bool(caution)}
             if self.execution.yields(inputs.selection.fallback, movers):
                 v, w = 0.0, 0.0  # wait for the person to pass (execution.yield_m)
-        return Command(v, w, int(k), wp, out.positions_m)
+            elif caution:
+                v = min(v, self.execution.caution_v)  # slow beside what may walk out of view
+        return Command(v, w, int(k), wp, out.positions_m, log=log)
 
 
 class LocalPlannerControl:

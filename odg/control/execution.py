@@ -16,7 +16,12 @@ PD controller, which tracks a *waypoint* (waypoint ``waypoint_index`` of one sam
   heading is turned towards on the spot (v = 0) before driving on;
 * ``yield_m``: if set, the robot waits (v = w = 0) while the selector finds no admissible heading
   and a tracked mover (:mod:`odg.mapping.mover_tracking`) is within this distance: it lets a
-  person pass instead of taking Eq. 7's fallback ray past them.
+  person pass instead of taking Eq. 7's fallback ray past them;
+* ``caution_v``: if set, the forward speed is capped at this while at least
+  ``caution_min_cells`` of the BEV's ``hidden_xy`` cells (remembered obstacles off the overhead
+  map that this frame does not observe: a person seen standing who may walk on out of view) lie
+  within ``caution_m`` and within ``caution_deg`` of the heading. A person timed to meet the
+  robot at its speed then crosses ahead of it, into the view, where the tracker finds them.
 """
 
 from __future__ import annotations
@@ -38,6 +43,10 @@ class Execution:
     heading: str = "sample"
     turn_in_place_deg: float | None = None
     yield_m: float | None = None
+    caution_v: float | None = None
+    caution_m: float = 2.0
+    caution_deg: float = 110.0
+    caution_min_cells: int = 3
 
     def __post_init__(self):
         if self.sample not in SAMPLE_RULES:
@@ -46,12 +55,26 @@ class Execution:
             raise OdgError(f"execution.heading must be one of {', '.join(HEADING_RULES)}, got {self.heading!r}")
         if self.yield_m is not None and not self.yield_m > 0:
             raise OdgError(f"execution.yield_m must be > 0 (or null), got {self.yield_m}")
+        if self.caution_v is not None and not self.caution_v >= 0:
+            raise OdgError(f"execution.caution_v must be >= 0 (or null), got {self.caution_v}")
+        if not self.caution_m > 0 or not 0 < self.caution_deg <= 180 or self.caution_min_cells < 1:
+            raise OdgError("execution.caution_m must be > 0, caution_deg in (0, 180] and caution_min_cells >= 1, "
+                           f"got {self.caution_m}, {self.caution_deg}, {self.caution_min_cells}")
 
     def yields(self, fallback: bool, movers_xy) -> bool:
         """Wait this cycle: no admissible heading and a tracked mover within ``yield_m``."""
         if self.yield_m is None or not fallback or movers_xy is None or len(movers_xy) == 0:
             return False
         return bool(np.hypot(*np.asarray(movers_xy, dtype=np.float64).T).min() <= self.yield_m)
+
+    def cautious(self, hidden_xy) -> bool:
+        """Cap the speed this cycle: enough hidden cells near and not behind (``caution_v``)."""
+        if self.caution_v is None or hidden_xy is None or len(hidden_xy) < self.caution_min_cells:
+            return False
+        xy = np.asarray(hidden_xy, dtype=np.float64).reshape(-1, 2)
+        near = (np.hypot(xy[:, 0], xy[:, 1]) <= self.caution_m) & \
+               (np.abs(np.degrees(np.arctan2(xy[:, 1], xy[:, 0]))) <= self.caution_deg)
+        return int(near.sum()) >= self.caution_min_cells
 
     def choose(self, positions_m: np.ndarray, direction: np.ndarray, waypoint_index: int) -> int:
         """Index of the executed sample: 0 as NoMaD's explore, or the one whose chosen waypoint is

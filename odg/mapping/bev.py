@@ -41,6 +41,11 @@ class BEVGrid:
     seen_obstacle: np.ndarray | None = None
     # body-frame positions (K, 2) of the movers a tracker confirmed (None: no tracking)
     movers_xy: np.ndarray | None = None
+    # body-frame centres (K, 2) of remembered obstacle cells off the overhead map that this frame
+    # does not observe (odg.mapping.obstacle_memory's ``hidden``; None: not reported)
+    hidden_xy: np.ndarray | None = None
+    # (rows, cols) bool: obstacle cells with a point at tall_m or higher (None: not asked for)
+    obstacle_tall: np.ndarray | None = None
 
     def frame_layers(self) -> tuple[np.ndarray | None, np.ndarray | None]:
         """(obstacle points, observed floor) of this frame alone, before inflation and memory."""
@@ -98,6 +103,7 @@ def traversability_bev(
     margin: float = 0.05,
     d_min: float = D_MIN,
     d_max: float = D_MAX,
+    tall_m: float | None = None,
 ) -> BEVGrid:
     """BEV traversability grid (§3.3.2) of one onboard depth frame.
 
@@ -106,7 +112,8 @@ def traversability_bev(
     calibration in the body frame (``origin_xy`` = camera centre in body coordinates). Invalid
     pixels are ignored; a frame without any valid pixel yields an all-UNKNOWN grid. The depth
     gate ``(d_min, d_max)`` is §3.1's (0.3, 8) m. ``robot_radius`` is the robot's (``conf/robot``):
-    no body is assumed.
+    no body is assumed. ``tall_m`` (beyond the paper): also mark ``obstacle_tall``, the obstacle
+    cells with a point at least this high (a standing person where post-map boxes are lower).
     """
     forward, half_width, back = (float(e) for e in extent)
     cols = int(round((forward + back) / resolution))
@@ -120,9 +127,14 @@ def traversability_bev(
     floor[flat[inside & (np.abs(h) < tau_f)]] = True
     obst[flat[inside & (h > z_min) & (h < z_max)]] = 1
 
+    tall = None
+    if tall_m is not None:
+        tall = np.zeros(rows * cols, dtype=bool)
+        tall[flat[inside & (h >= tall_m) & (h < z_max)]] = True
+        tall = tall.reshape(rows, cols)
     floor, obst = floor.reshape(rows, cols), obst.reshape(rows, cols)
     return BEVGrid(states=three_state(floor, obst, robot_radius + margin, resolution), resolution=float(resolution),
-                   origin_xy=origin, floor=floor, obstacle_raw=obst.astype(bool))
+                   origin_xy=origin, floor=floor, obstacle_raw=obst.astype(bool), obstacle_tall=tall)
 
 
 def three_state(floor: np.ndarray, obstacle: np.ndarray, inflation_m: float, resolution: float) -> np.ndarray:

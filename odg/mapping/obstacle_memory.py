@@ -22,6 +22,13 @@ seconds:
   the tracker's ``floor_window_s`` are dynamic; they are clustered and tracked, and the discs a
   confirmed mover will sweep over the tracker's horizon at constant velocity are obstacles in the
   BEV. ``tracks`` holds the live tracks, ``dynamic_xy`` this frame's dynamic points.
+* ``hidden``: the BEV also carries ``hidden_xy``, the remembered obstacle cells this frame does
+  not observe (out of the 70° view, occluded or inside the depth gate) that lie off the overhead
+  map's obstacles and, where the BEV marks tall points (``mapper.bev.tall_m``), were seen tall
+  within ``memory_s``: what could be a person who was seen standing and walks on out of view. A
+  person timed to meet the robot approaches on a constant bearing, and on the people envs that
+  bearing is outside the view (docs/safety.md); :meth:`odg.control.execution.Execution.cautious`
+  slows the robot near such cells, so the crossing misses it and the person walks into view.
 
 The memory grid is a fixed square of ``size_m`` centred at the start pose (observations beyond
 it are dropped), at the BEV's resolution. Numpy, and OpenCV for the one dilation of M.
@@ -42,11 +49,12 @@ from odg.mapping.mover_tracking import MoverTracker, Track
 
 class ObstacleMemory:
     def __init__(self, memory_s: float = 10.0, size_m: float = 30.0, margin: float = 0.05,
-                 static_map: bool = False, movers: Mapping | MoverTracker | None = None) -> None:
+                 static_map: bool = False, movers: Mapping | MoverTracker | None = None,
+                 hidden: bool = False) -> None:
         if not memory_s > 0 or not size_m > 0:
             raise ValueError(f"memory_s and size_m must be > 0, got {memory_s}, {size_m}")
         self.memory_s, self.size_m, self.margin = float(memory_s), float(size_m), float(margin)
-        self.static_map = bool(static_map)
+        self.static_map, self.hidden = bool(static_map), bool(hidden)
         if movers is not None and not isinstance(movers, MoverTracker):
             movers = MoverTracker(**dict(movers))
         self.movers: MoverTracker | None = movers
@@ -67,6 +75,7 @@ class ObstacleMemory:
         self._n = n
         self._origin = np.asarray(start_pose[:2], dtype=np.float64) - n * self.resolution / 2
         self._obst_t = np.full((n, n), -np.inf, dtype=np.float64)
+        self._tall_t = np.full((n, n), -np.inf, dtype=np.float64)
         self._free_t = np.full((n, n), -np.inf, dtype=np.float64)
         if self.movers is not None:
             self.movers.reset()
@@ -95,6 +104,9 @@ class ObstacleMemory:
         if self.movers is not None:
             self._track(row[m], col[m], t_s)
         self._obst_t[row[m], col[m]] = t_s
+        if self.hidden and bev.obstacle_tall is not None:
+            mt = m & bev.obstacle_tall
+            self._tall_t[row[mt], col[mt]] = t_s
         m = ok & cur_floor
         self._free_t[row[m], col[m]] = t_s  # clearing: the floor is seen there now
         r, c = np.where(ok, row, 0), np.where(ok, col, 0)
@@ -112,7 +124,23 @@ class ObstacleMemory:
         states = three_state(floor, obst, robot_radius + self.margin, bev.resolution)
         return BEVGrid(states=states, resolution=bev.resolution, origin_xy=bev.origin_xy, floor=floor,
                        obstacle_raw=obst, seen_floor=cur_floor, seen_obstacle=cur_obst,
-                       movers_xy=None if self.movers is None else self._movers_body(pose, t_s))
+                       movers_xy=None if self.movers is None else self._movers_body(pose, t_s),
+                       hidden_xy=self._hidden_body(mem_obst & ~seen & self._tall(ok, r, c, fresh, bev), bx, by, pose)
+                       if self.hidden else None)
+
+    def _tall(self, ok: np.ndarray, r: np.ndarray, c: np.ndarray, fresh: float, bev: BEVGrid) -> np.ndarray | bool:
+        """BEV cells whose memory cell was seen tall since ``fresh`` (True: the BEV marks no height)."""
+        return True if bev.obstacle_tall is None else ok & (self._tall_t[r, c] >= fresh)
+
+    def _hidden_body(self, cells: np.ndarray, bx: np.ndarray, by: np.ndarray, pose) -> np.ndarray:
+        """Body-frame centres (K, 2) of the remembered, unobserved obstacle ``cells`` that lie off
+        M's obstacles (all of them without a map)."""
+        xy = np.stack([bx[cells], by[cells]], axis=-1)
+        if self._static is not None and len(xy):
+            c, s = math.cos(pose[2]), math.sin(pose[2])
+            world = np.stack([pose[0] + c * xy[:, 0] - s * xy[:, 1], pose[1] + s * xy[:, 0] + c * xy[:, 1]], axis=-1)
+            xy = xy[~self._near_static(world)]
+        return xy
 
     def _static_cells(self, bx: np.ndarray, by: np.ndarray, pose) -> np.ndarray:
         """BEV cells (body-frame centres ``bx, by``) whose world point is OCCUPIED in M."""
