@@ -33,21 +33,23 @@ def summary_markdown(records: list[dict]) -> str:
             by_method[r["method"]].append(r)
     lines = ["## Contacts with people (contact onsets; one cause each)", "",
              "| method | episodes | with a contact | contacts | " + " | ".join(CAUSES)
-             + " | from side or rear | hidden at onset | robot speed at onset [m/s] (median) |",
-             "|" + "---|" * (len(CAUSES) + 7)]
+             + " | never_seen, in view earlier | from side or rear | hidden at onset | robot speed at onset [m/s] (median) |",
+             "|" + "---|" * (len(CAUSES) + 8)]
     for m in ordered_methods(list(by_method)):
         rs = by_method[m]
         counts, cases = breakdown(rs)
         speed = np.median([c.robot_speed_mps for c in cases]) if cases else float("nan")
         lines.append(f"| {m} | {len(rs)} | {sum(1 for r in rs if r.get('moving_collisions'))} | {len(cases)} | "
                      + " | ".join(str(counts[c]) for c in CAUSES)
-                     + f" | {sum(c.from_side_or_rear for c in cases)} | {sum(c.hidden_at_onset for c in cases)} "
+                     + f" | {sum(c.cause == 'never_seen' and c.seen_before_window for c in cases)}"
+                     f" | {sum(c.from_side_or_rear for c in cases)} | {sum(c.hidden_at_onset for c in cases)} "
                      f"| {speed:.2f} |")
     lines += ["", "In view: the mover's disc inside the onboard camera's frustum, beyond the depth gate and "
               "inside the BEV grid, at some step of the 8 before the onset (from the true pose and the "
               "mover's schedule in the record). Tracked: a confirmed track of the method's tracker within "
               "0.5 m of the mover (the per-step log; archives carry none). From side or rear: the contact "
-              "point outside the camera's horizontal field of view at the onset. Robot speed: its true "
+              "point outside the camera's horizontal field of view at the onset. In view earlier: in view at "
+              "some step between the episode's start and those 8 (a person seen, who then left the view). Robot speed: its true "
               "speed over the step before. Causes and flags: odg/analysis/mover_contacts.py."]
     return "\n".join(lines) + "\n"
 

@@ -38,3 +38,4 @@ execution:
   caution_m: 2.0
   caution_deg: 110.0
   caution_min_cells: 3
+  look_around: false   # one turn on the spot before driving off

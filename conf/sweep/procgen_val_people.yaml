@@ -1,7 +1,8 @@
 # @package _global_
 # People on the val offices (docs/safety.md): a person crossing each route of 10 val offices
-# (env=procgen_val_dynamic, 3 paths, seed 0; a path the crossing does not fit runs without one),
+# (env=procgen_val_dynamic, 3 paths, seed 0),
 # where odg_people's tracker and yielding are chosen against odg_safe (no tracker) and mppi.
+# A route the crossing does not fit (6 of the 30) is a failed cell with a one-line error.
 # The reported people envs (randobs_dynamic, procgen_dynamic) are not run here.
 #   python run.py -m +sweep=procgen_val_people hydra/launcher=joblib
 #   python runners/mover_contacts.py multirun/procgen_val_people

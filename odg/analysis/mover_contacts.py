@@ -30,7 +30,9 @@ Each contact gets one cause, the first that applies:
 6. ``tracked_robot_moving``: tracked, and the robot kept moving into the contact.
 
 Flags beside the cause: ``from_side_or_rear`` (the contact point outside the camera's horizontal
-field of view at the onset) and ``hidden_at_onset`` (the mover not in view at the onset step).
+field of view at the onset), ``hidden_at_onset`` (the mover not in view at the onset step) and
+``seen_before_window`` (in view at some step from the episode's start to the window: a person seen
+earlier, standing or walking, who then left the view).
 """
 
 from __future__ import annotations
@@ -80,6 +82,7 @@ class MoverContact:
     contact_bearing_deg: float  # the contact point's bearing from the robot's heading at the onset
     from_side_or_rear: bool = False
     hidden_at_onset: bool = False
+    seen_before_window: bool = False
 
     def to_dict(self) -> dict:
         return dict(self.__dict__)
@@ -113,6 +116,8 @@ def classify(record: dict, window: int = 8, track_tol_m: float = 0.5, stopped_mp
                 est = np.asarray(tracks[s - 1] if s - 1 < len(tracks) else [], dtype=np.float64).reshape(-1, 2)
                 near = est.size and np.hypot(*(est - body_xy(odom[s - 1], centre)).T).min() <= track_tol_m
                 tracked.append(bool(near))
+        before = any(visibility(traj[s - 1], disc(mover_position(m, (s - 1) * dt), float(m["radius"])),
+                                float(m["height"]), cam) == "in_view" for s in range(1, steps[0]))
         i = max(1, min(onset - 1, len(traj) - 1))  # the step before the onset's (a mover shoves the robot in it)
         speed = float(np.hypot(*(traj[i, :2] - traj[i - 1, :2]))) / dt
         x, y, yaw = traj[onset - 1]
@@ -130,7 +135,7 @@ def classify(record: dict, window: int = 8, track_tol_m: float = 0.5, stopped_mp
             cause = "tracked_robot_stopped" if speed < stopped_mps else "tracked_robot_moving"
         out.append(MoverContact(name, e["body"], onset, cause, views, tracked, round(speed, 3), float(m["speed"]),
                                 round(bearing, 1), from_side_or_rear=abs(bearing) > cam.hfov_deg / 2,
-                                hidden_at_onset=views[-1] != "in_view"))
+                                hidden_at_onset=views[-1] != "in_view", seen_before_window=before))
     return out
 
 

@@ -89,10 +89,12 @@ class GuidedPolicy:
         self.policy, self.guidance, self.execution = policy, guidance, execution
         self.max_v, self.max_w, self.waypoint_index = float(max_v), float(max_w), int(waypoint_index)
         self._gen = torch.Generator().manual_seed(0)
+        self._look: int | None = None  # steps of execution.look_around left (None: not started)
 
     def reset(self, seed: int) -> None:
         self._gen = torch.Generator().manual_seed(int(seed))
         self.policy.reset()
+        self._look = None
 
     def act(self, inputs: ControlInputs, clock: "StageClock") -> Command:
         with clock("encode"):
@@ -115,6 +117,13 @@ class GuidedPolicy:
                 v, w = 0.0, 0.0  # wait for the person to pass (execution.yield_m)
             elif caution:
                 v = min(v, self.execution.caution_v)  # slow beside what may walk out of view
+            if self.execution.look_around:
+                if self._look is None:
+                    self._look = self.execution.look_steps(self.max_w, inputs.dt)
+                log["look_around"] = self._look > 0
+                if self._look > 0:  # the first turn on the spot: see beside and behind the start
+                    self._look -= 1
+                    v, w = 0.0, self.max_w
         return Command(v, w, int(k), wp, out.positions_m, log=log)
 
 

@@ -21,7 +21,10 @@ PD controller, which tracks a *waypoint* (waypoint ``waypoint_index`` of one sam
   ``caution_min_cells`` of the BEV's ``hidden_xy`` cells (remembered obstacles off the overhead
   map that this frame does not observe: a person seen standing who may walk on out of view) lie
   within ``caution_m`` and within ``caution_deg`` of the heading. A person timed to meet the
-  robot at its speed then crosses ahead of it, into the view, where the tracker finds them.
+  robot at its speed then crosses ahead of it, into the view, where the tracker finds them;
+* ``look_around``: the robot first turns once on the spot (one full turn at ``max_w``) before it
+  drives, so the memory and the tracker hold what stands beside and behind the start, which the
+  70° view does not show (a person beside the start walks into the robot's flank otherwise).
 """
 
 from __future__ import annotations
@@ -47,6 +50,7 @@ class Execution:
     caution_m: float = 2.0
     caution_deg: float = 110.0
     caution_min_cells: int = 3
+    look_around: bool = False
 
     def __post_init__(self):
         if self.sample not in SAMPLE_RULES:
@@ -75,6 +79,10 @@ class Execution:
         near = (np.hypot(xy[:, 0], xy[:, 1]) <= self.caution_m) & \
                (np.abs(np.degrees(np.arctan2(xy[:, 1], xy[:, 0]))) <= self.caution_deg)
         return int(near.sum()) >= self.caution_min_cells
+
+    def look_steps(self, max_w: float, dt: float) -> int:
+        """Control steps of the turn on the spot at the start (0 without ``look_around``)."""
+        return int(math.ceil(2 * math.pi / (max_w * dt) - 1e-9)) if self.look_around else 0
 
     def choose(self, positions_m: np.ndarray, direction: np.ndarray, waypoint_index: int) -> int:
         """Index of the executed sample: 0 as NoMaD's explore, or the one whose chosen waypoint is

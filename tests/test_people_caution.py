@@ -1,0 +1,152 @@
+"""odg_people's caution (docs/safety.md): a person seen standing who walks on out of the 70 deg
+view. The BEV marks tall obstacle points, the memory reports the tall obstacles off the overhead
+map that the frame no longer observes, and the execution caps the speed near them."""
+
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from helpers_depth import forward_calibration, render_depth
+from odg.control.controller import ControlInputs, GuidedPolicy
+from odg.control.execution import Execution
+from odg.errors import OdgError
+from odg.guidance.base import NoGuidance
+from odg.mapping.bev import BEVGrid, three_state, traversability_bev
+from odg.mapping.camera import PinholeIntrinsics
+from odg.mapping.grid import FREE, OCCUPIED, OccupancyGrid
+from odg.mapping.obstacle_memory import ObstacleMemory
+from odg.selection.traversability import Selection
+
+RES, R = 0.05, 0.17
+ONBOARD = PinholeIntrinsics.from_hfov(160, 120, 70)
+
+
+def test_the_bev_marks_tall_cells_only_where_points_reach_tall_m():
+    cal = forward_calibration((0.1, 0.0, 0.25))
+    person = (2.9, -0.2, 3.2, 0.2, 1.7)  # (x0, y0, x1, y1, height): a standing person's size
+    box = (1.8, 0.6, 2.1, 0.9, 0.6)  # a post-map box (0.4-0.8 m tall)
+    depth = render_depth(ONBOARD, cal, [person, box])
+    b = traversability_bev(depth, ONBOARD, cal, robot_radius=R, tall_m=1.0)
+    cx, cy = b.cell_centres()
+    tall = b.obstacle_tall
+    assert tall.any() and (tall <= b.obstacle_raw).all()  # tall cells are obstacle cells
+    assert ((cx[tall] > 2.8) & (np.abs(cy[tall]) < 0.25)).all()  # only the person's face
+    low = b.obstacle_raw & (cx < 2.5)
+    assert low.any() and not (tall & low).any()  # the box is an obstacle, never tall
+    assert traversability_bev(depth, ONBOARD, cal, robot_radius=R).obstacle_tall is None  # off by default
+
+
+def _frame(points_xy, tall: bool, fov: bool = True) -> BEVGrid:
+    """A body-frame BEV (3 m ahead, 3 m to each side and behind) observing ``points_xy`` as
+    obstacle cells (tall or not) inside a 70 deg view of open floor, or, ``fov=False``,
+    observing nothing at all."""
+    rows, cols = 120, 120
+    origin = (-3.0, -3.0)
+    bx = origin[0] + (np.arange(cols) + 0.5) * RES
+    by = origin[1] + (np.arange(rows) + 0.5) * RES
+    BX, BY = np.meshgrid(bx, by)
+    view = fov & (BX > 0.3) & (np.abs(np.arctan2(BY, BX)) < math.radians(35))
+    obst = np.zeros((rows, cols), bool)
+    for x, y in points_xy:
+        obst[int((y - origin[1]) / RES), int((x - origin[0]) / RES)] = True
+    obst &= view
+    floor = view & ~obst
+    return BEVGrid(three_state(floor, obst, R, RES), RES, origin, floor=floor, obstacle_raw=obst,
+                   obstacle_tall=obst.copy() if tall else np.zeros_like(obst))
+
+
+PERSON = [(2.0, 0.9 + 0.05 * k) for k in range(5)]  # 2.0 m ahead, 0.9-1.1 m to the left: in view
+
+
+def _hidden_after_turning(tall: bool, overhead: OccupancyGrid | None = None) -> np.ndarray:
+    mem = ObstacleMemory(memory_s=10.0, size_m=12.0, margin=0.0, hidden=True)
+    mem.reset((0.0, 0.0, 0.0))
+    mem.set_map(overhead)
+    seen = mem.update(_frame(PERSON, tall), (0.0, 0.0, 0.0), 0.0, R)
+    assert len(seen.hidden_xy) == 0  # observed this frame: not hidden
+    turned = (0.0, 0.0, -math.radians(60))  # the robot turned right: the person is out of view
+    return mem.update(_frame([], tall), turned, 0.25, R).hidden_xy
+
+
+def test_the_memory_reports_a_tall_obstacle_that_left_the_view():
+    hidden = _hidden_after_turning(tall=True)
+    assert len(hidden) >= 3  # the 5 remembered cells, rasterised into the turned BEV
+    c, s = math.cos(math.radians(60)), math.sin(math.radians(60))  # world -> body for yaw -60 deg
+    want = np.array([[c * x - s * y, s * x + c * y] for x, y in PERSON])  # ~(0.1, 2.2): left, beside
+    gap = np.hypot(*(hidden[:, None, :] - want[None, :, :]).transpose(2, 0, 1)).min(axis=1)
+    assert (gap <= 1.5 * RES).all()
+
+
+def test_a_low_obstacle_or_one_on_the_overhead_map_is_not_hidden():
+    assert len(_hidden_after_turning(tall=False)) == 0  # a box: remembered, but no person
+    overhead = OccupancyGrid(np.full((120, 120), FREE, np.int8), (-3.0, -3.0), RES)
+    overhead.grid[77:84, 98:103] = OCCUPIED  # y 0.85-1.2, x 1.9-2.15: where the person stands
+    assert len(_hidden_after_turning(tall=True, overhead=overhead)) == 0  # furniture M already holds
+    mem = ObstacleMemory(memory_s=10.0, size_m=12.0, margin=0.0)
+    mem.reset((0.0, 0.0, 0.0))
+    assert mem.update(_frame(PERSON, True), (0.0, 0.0, 0.0), 0.0, R).hidden_xy is None  # off by default
+
+
+def test_caution_needs_enough_hidden_cells_near_and_not_behind():
+    ex = Execution(caution_v=0.1, caution_m=2.0, caution_deg=110.0, caution_min_cells=3)
+    side = np.array([[0.2, -1.0 - 0.05 * k] for k in range(3)])
+    assert ex.cautious(side)
+    assert not ex.cautious(side[:2])  # too few cells (noise)
+    assert not ex.cautious(side * 2.0)  # beyond caution_m
+    assert not ex.cautious(np.array([[-1.2, 0.3 + 0.05 * k] for k in range(3)]))  # behind: 166 deg
+    assert not ex.cautious(None) and not Execution().cautious(side)  # nothing reported; off by default
+    with pytest.raises(OdgError, match="execution.caution_v must be >= 0"):
+        Execution(caution_v=-0.1)
+    with pytest.raises(OdgError, match="caution_deg in"):
+        Execution(caution_v=0.1, caution_deg=200.0)
+
+
+class _StraightPolicy:
+    """A test double of the policy runner: every sample heads 1 m straight ahead."""
+
+    metres_per_unit = 1.0
+
+    def reset(self):
+        pass
+
+    def observe(self, rgb):
+        pass
+
+    def act(self, gen, guide, steps):
+        return SimpleNamespace(positions_m=np.tile(np.linspace(0.25, 2.0, 8)[None, :, None] * [1.0, 0.0], (8, 1, 1)))
+
+
+class _Clock:
+    def __call__(self, name):
+        from contextlib import nullcontext
+        return nullcontext()
+
+
+@pytest.mark.parametrize("hidden, v_max", [(np.zeros((0, 2)), 0.31), (np.array([[0.3, -1.0], [0.3, -1.05], [0.35, -1.0]]), 0.1)])
+def test_the_policy_runs_slow_beside_hidden_cells_and_logs_it(hidden, v_max):
+    ex = Execution(sample="aligned", heading="selected", caution_v=0.1)
+    ctl = GuidedPolicy(_StraightPolicy(), NoGuidance(), ex, max_v=0.31, max_w=1.9)
+    sel = Selection(np.array([1.0, 0.0]), 0.0, np.ones(1, bool), np.zeros(1), np.zeros(1), False)
+    bev = SimpleNamespace(movers_xy=None, hidden_xy=hidden)
+    cmd = ctl.act(ControlInputs(np.zeros(3), np.array([3.0, 0.0]), np.array([1.0, 0.0]), sel, None, bev, 0.25), _Clock())
+    assert cmd.v == pytest.approx(v_max)
+    assert cmd.log == {"caution": bool(len(hidden))}
+
+
+def test_look_around_turns_once_on_the_spot_before_driving():
+    ex = Execution(sample="aligned", heading="selected", look_around=True)
+    ctl = GuidedPolicy(_StraightPolicy(), NoGuidance(), ex, max_v=0.31, max_w=1.9)
+    sel = Selection(np.array([1.0, 0.0]), 0.0, np.ones(1, bool), np.zeros(1), np.zeros(1), False)
+    inputs = ControlInputs(np.zeros(3), np.array([3.0, 0.0]), np.array([1.0, 0.0]), sel, None, None, 0.25)
+    for _ in range(2):  # a reset starts the turn again
+        ctl.reset(0)
+        cmds = [ctl.act(inputs, _Clock()) for _ in range(16)]
+        n = ex.look_steps(1.9, 0.25)
+        assert n == 14 and n * 1.9 * 0.25 >= 2 * math.pi  # one full turn
+        assert all(c.v == 0.0 and c.w == 1.9 and c.log["look_around"] for c in cmds[:n])
+        assert all(c.v == pytest.approx(0.31) and not c.log["look_around"] for c in cmds[n:])
+    assert Execution().look_steps(1.9, 0.25) == 0
