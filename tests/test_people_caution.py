@@ -25,19 +25,18 @@ RES, R = 0.05, 0.17
 ONBOARD = PinholeIntrinsics.from_hfov(160, 120, 70)
 
 
-def test_the_bev_marks_tall_cells_only_where_points_reach_tall_m():
+def test_the_bev_lists_tall_cells_only_where_points_reach_tall_m_and_beyond_the_grid():
     cal = forward_calibration((0.1, 0.0, 0.25))
-    person = (2.9, -0.2, 3.2, 0.2, 1.7)  # (x0, y0, x1, y1, height): a standing person's size
+    person = (3.9, -0.2, 4.2, 0.2, 1.7)  # (x0, y0, x1, y1, height): a person's size, past the 3 m grid
     box = (1.8, 0.6, 2.1, 0.9, 0.6)  # a post-map box (0.4-0.8 m tall)
     depth = render_depth(ONBOARD, cal, [person, box])
     b = traversability_bev(depth, ONBOARD, cal, robot_radius=R, tall_m=1.0)
-    cx, cy = b.cell_centres()
-    tall = b.obstacle_tall
-    assert tall.any() and (tall <= b.obstacle_raw).all()  # tall cells are obstacle cells
-    assert ((cx[tall] > 2.8) & (np.abs(cy[tall]) < 0.25)).all()  # only the person's face
-    low = b.obstacle_raw & (cx < 2.5)
-    assert low.any() and not (tall & low).any()  # the box is an obstacle, never tall
-    assert traversability_bev(depth, ONBOARD, cal, robot_radius=R).obstacle_tall is None  # off by default
+    tall = b.tall_xy
+    assert len(tall) >= 4 and len(np.unique(tall, axis=0)) == len(tall)  # one entry per 5 cm cell
+    assert ((tall[:, 0] > 3.85) & (tall[:, 0] < 4.0) & (np.abs(tall[:, 1]) < 0.25)).all()  # the person's face only
+    cx, _ = b.cell_centres()
+    assert (b.obstacle_raw & (cx < 2.5)).any()  # the box is an obstacle, never tall
+    assert traversability_bev(depth, ONBOARD, cal, robot_radius=R).tall_xy is None  # off by default
 
 
 def _frame(points_xy, tall: bool, fov: bool = True) -> BEVGrid:
@@ -55,8 +54,8 @@ def _frame(points_xy, tall: bool, fov: bool = True) -> BEVGrid:
         obst[int((y - origin[1]) / RES), int((x - origin[0]) / RES)] = True
     obst &= view
     floor = view & ~obst
-    return BEVGrid(three_state(floor, obst, R, RES), RES, origin, floor=floor, obstacle_raw=obst,
-                   obstacle_tall=obst.copy() if tall else np.zeros_like(obst))
+    tall_xy = np.array([(x, y) for x, y in points_xy if tall and fov], dtype=np.float64).reshape(-1, 2)
+    return BEVGrid(three_state(floor, obst, R, RES), RES, origin, floor=floor, obstacle_raw=obst, tall_xy=tall_xy)
 
 
 PERSON = [(2.0, 0.9 + 0.05 * k) for k in range(5)]  # 2.0 m ahead, 0.9-1.1 m to the left: in view

@@ -44,8 +44,9 @@ class BEVGrid:
     # body-frame centres (K, 2) of remembered obstacle cells off the overhead map that this frame
     # does not observe (odg.mapping.obstacle_memory's ``hidden``; None: not reported)
     hidden_xy: np.ndarray | None = None
-    # (rows, cols) bool: obstacle cells with a point at tall_m or higher (None: not asked for)
-    obstacle_tall: np.ndarray | None = None
+    # body-frame centres (K, 2) of the 5 cm cells, at any range of the depth gate, holding a point
+    # at tall_m or higher (None: not asked for)
+    tall_xy: np.ndarray | None = None
 
     def frame_layers(self) -> tuple[np.ndarray | None, np.ndarray | None]:
         """(obstacle points, observed floor) of this frame alone, before inflation and memory."""
@@ -112,8 +113,10 @@ def traversability_bev(
     calibration in the body frame (``origin_xy`` = camera centre in body coordinates). Invalid
     pixels are ignored; a frame without any valid pixel yields an all-UNKNOWN grid. The depth
     gate ``(d_min, d_max)`` is §3.1's (0.3, 8) m. ``robot_radius`` is the robot's (``conf/robot``):
-    no body is assumed. ``tall_m`` (beyond the paper): also mark ``obstacle_tall``, the obstacle
-    cells with a point at least this high (a standing person where post-map boxes are lower).
+    no body is assumed. ``tall_m`` (beyond the paper): also list ``tall_xy``, the cells (at the
+    grid's resolution, inside the depth gate but not only inside the grid) holding a point at least
+    this high: a standing person, where the post-map boxes are lower. The camera sees 1 m up only
+    beyond ~2.3 m, past most of the grid, so the list is not clipped to it.
     """
     forward, half_width, back = (float(e) for e in extent)
     cols = int(round((forward + back) / resolution))
@@ -129,12 +132,12 @@ def traversability_bev(
 
     tall = None
     if tall_m is not None:
-        tall = np.zeros(rows * cols, dtype=bool)
-        tall[flat[inside & (h >= tall_m) & (h < z_max)]] = True
-        tall = tall.reshape(rows, cols)
+        hi = (h >= tall_m) & (h < z_max)
+        cells = np.unique(np.floor(np.stack([x[hi], y[hi]], axis=-1) / resolution).astype(np.int64), axis=0)
+        tall = (cells.reshape(-1, 2) + 0.5) * resolution
     floor, obst = floor.reshape(rows, cols), obst.reshape(rows, cols)
     return BEVGrid(states=three_state(floor, obst, robot_radius + margin, resolution), resolution=float(resolution),
-                   origin_xy=origin, floor=floor, obstacle_raw=obst.astype(bool), obstacle_tall=tall)
+                   origin_xy=origin, floor=floor, obstacle_raw=obst.astype(bool), tall_xy=tall)
 
 
 def three_state(floor: np.ndarray, obstacle: np.ndarray, inflation_m: float, resolution: float) -> np.ndarray:

@@ -24,8 +24,9 @@ seconds:
   BEV. ``tracks`` holds the live tracks, ``dynamic_xy`` this frame's dynamic points.
 * ``hidden``: the BEV also carries ``hidden_xy``, the remembered obstacle cells this frame does
   not observe (out of the 70° view, occluded or inside the depth gate) that lie off the overhead
-  map's obstacles and, where the BEV marks tall points (``mapper.bev.tall_m``), were seen tall
-  within ``memory_s``: what could be a person who was seen standing and walks on out of view. A
+  map's obstacles: what could be a person who was seen standing and walks on out of view. Where
+  the BEV lists tall points (``mapper.bev.tall_m``), these are the cells seen tall within
+  ``memory_s`` (at any range) and not seen as floor since; otherwise every remembered obstacle. A
   person timed to meet the robot approaches on a constant bearing, and on the people envs that
   bearing is outside the view (docs/safety.md); :meth:`odg.control.execution.Execution.cautious`
   slows the robot near such cells, so the crossing misses it and the person walks into view.
@@ -104,9 +105,9 @@ class ObstacleMemory:
         if self.movers is not None:
             self._track(row[m], col[m], t_s)
         self._obst_t[row[m], col[m]] = t_s
-        if self.hidden and bev.obstacle_tall is not None:
-            mt = m & bev.obstacle_tall
-            self._tall_t[row[mt], col[mt]] = t_s
+        if self.hidden and bev.tall_xy is not None and len(bev.tall_xy):
+            tr, tc, tok = self._index(bev.tall_xy[:, 0], bev.tall_xy[:, 1], pose)
+            self._tall_t[tr[tok], tc[tok]] = t_s
         m = ok & cur_floor
         self._free_t[row[m], col[m]] = t_s  # clearing: the floor is seen there now
         r, c = np.where(ok, row, 0), np.where(ok, col, 0)
@@ -125,12 +126,16 @@ class ObstacleMemory:
         return BEVGrid(states=states, resolution=bev.resolution, origin_xy=bev.origin_xy, floor=floor,
                        obstacle_raw=obst, seen_floor=cur_floor, seen_obstacle=cur_obst,
                        movers_xy=None if self.movers is None else self._movers_body(pose, t_s),
-                       hidden_xy=self._hidden_body(mem_obst & ~seen & self._tall(ok, r, c, fresh, bev), bx, by, pose)
-                       if self.hidden else None)
+                       hidden_xy=self._hidden_body(self._candidates(mem_obst, ok, r, c, ft, fresh, bev) & ~seen,
+                                                   bx, by, pose) if self.hidden else None)
 
-    def _tall(self, ok: np.ndarray, r: np.ndarray, c: np.ndarray, fresh: float, bev: BEVGrid) -> np.ndarray | bool:
-        """BEV cells whose memory cell was seen tall since ``fresh`` (True: the BEV marks no height)."""
-        return True if bev.obstacle_tall is None else ok & (self._tall_t[r, c] >= fresh)
+    def _candidates(self, mem_obst, ok, r, c, ft, fresh: float, bev: BEVGrid) -> np.ndarray:
+        """BEV cells that may hold a person: seen tall since ``fresh`` and not floor since, or,
+        where the BEV lists no tall points, every remembered obstacle."""
+        if bev.tall_xy is None:
+            return mem_obst
+        tt = self._tall_t[r, c]
+        return ok & (tt >= fresh) & (tt > ft)
 
     def _hidden_body(self, cells: np.ndarray, bx: np.ndarray, by: np.ndarray, pose) -> np.ndarray:
         """Body-frame centres (K, 2) of the remembered, unobserved obstacle ``cells`` that lie off
