@@ -47,6 +47,8 @@ LEVEL = 0.95
 METRICS: tuple[tuple[str, str], ...] = (("SR", "success"), ("Clo.", "closeness_m"), ("CR", "collided"), ("SPL", "spl"))
 #: beside :data:`METRICS` where a frame's records carry it (BARN courses, odg/eval/report.py::barn_fields)
 SCORE_METRIC: tuple[str, str] = ("Score", "barn_score")
+#: after CR where a frame's records have moving obstacles (odg/sim/movers.py): the share of runs touching one
+MOVING_METRIC: tuple[str, str] = ("MCR", "moving_collided")
 #: columns that identify one episode across methods (``env_seed`` only when present)
 MATCH_KEYS: tuple[str, ...] = ("env", "env_seed", "path", "seed", "condition")
 REFERENCE = "odg_full"
@@ -200,12 +202,18 @@ def method_estimates(df: pd.DataFrame, **kw) -> dict[str, dict[str, Estimate]]:
 
 
 def metrics_of(df: pd.DataFrame) -> tuple[tuple[str, str], ...]:
-    """:data:`METRICS`, plus :data:`SCORE_METRIC` where ``df`` holds a BARN score (old records and
-    other envs have none: their tables are unchanged)."""
+    """:data:`METRICS`, with :data:`MOVING_METRIC` after CR where ``df`` has episodes with moving
+    obstacles, and :data:`SCORE_METRIC` last where it holds a BARN score (old records and other
+    envs have neither: their tables are unchanged)."""
+    out = METRICS
+    col = MOVING_METRIC[1]
+    if col in df.columns and pd.to_numeric(df[col], errors="coerce").notna().any():
+        i = [m[0] for m in METRICS].index("CR") + 1
+        out = METRICS[:i] + (MOVING_METRIC,) + METRICS[i:]
     col = SCORE_METRIC[1]
     if col in df.columns and pd.to_numeric(df[col], errors="coerce").notna().any():
-        return METRICS + (SCORE_METRIC,)
-    return METRICS
+        return out + (SCORE_METRIC,)
+    return out
 
 
 def _match_keys(df: pd.DataFrame) -> list[str]:
@@ -256,7 +264,7 @@ def paired_test(pf: pd.DataFrame) -> P.TestResult:
 def paired_comparison(df: pd.DataFrame, other: str, metric: str, reference: str = REFERENCE, **kw) -> PairedComparison:
     """``reference`` vs ``other`` on metric label ``metric`` (one of :data:`METRICS`); ``kw`` go
     to :func:`cluster_bootstrap`."""
-    pf = paired_frame(df, reference, other, dict(METRICS + (SCORE_METRIC,))[metric])
+    pf = paired_frame(df, reference, other, dict(METRICS + (MOVING_METRIC, SCORE_METRIC))[metric])
     d = (pf["ref"] - pf["other"]).to_numpy()
     t = paired_test(pf)
     return PairedComparison(reference, other, metric, cluster_bootstrap(d, pf["cluster"].to_numpy(), **kw),

@@ -19,11 +19,11 @@ from odg.analysis import pvalues as PV
 from odg.analysis import stats as S
 from odg.labels import METHOD_LATEX, METHOD_TEXT, ordered_envs
 from odg.analysis.tables import METRICS as PAPER_METRICS
-from odg.analysis.tables import SCORE_METRICS
+from odg.analysis.tables import MOVING_METRICS, SCORE_METRICS
 from odg.analysis.tables import env_title, latex_escape
 
-DECIMALS = {label: dec for label, _, dec, _ in PAPER_METRICS + SCORE_METRICS}
-HIGHER_IS_BETTER = {label: hi for label, _, _, hi in PAPER_METRICS + SCORE_METRICS}
+DECIMALS = {label: dec for label, _, dec, _ in PAPER_METRICS + MOVING_METRICS + SCORE_METRICS}
+HIGHER_IS_BETTER = {label: hi for label, _, _, hi in PAPER_METRICS + MOVING_METRICS + SCORE_METRICS}
 ARROWS = {True: "↑", False: "↓"}
 _TEX_ARROWS = {True: r"$\uparrow$", False: r"$\downarrow$"}
 LABELS = [m[0] for m in S.METRICS]
