@@ -3,9 +3,21 @@
 # finds moving obstacles in successive BEV frames registered by odometry, tracks them and writes
 # where each will be over the next horizon_s (constant velocity) into the BEV, so the selector and
 # the replanner avoid it; the execution waits while no heading is admissible and a tracked mover
-# is within yield_m (odg/mapping/mover_tracking.py, odg/control/execution.py). Only the onboard
-# depth reaches the tracker: no ground-truth mover position. Parameters chosen on the people val
-# offices (+sweep=procgen_val_people); odg_safe keeps its own row.
+# is within yield_m, slows beside a tall obstacle off the map that has left the view (a person
+# seen standing), and turns once on the spot before driving off (odg/mapping/mover_tracking.py,
+# odg/mapping/obstacle_memory.py, odg/control/execution.py). Only the onboard depth reaches the
+# method: no ground-truth mover position. Chosen on the people val offices (10 val offices x 3
+# paths with a person crossing, 24 episodes; and the same 30 routes without one), rule: the
+# lowest MCR with SR >= 0.90 there and SR >= 0.95, CR <= 0.05 without a person:
+#   tracker + yield only (+sweep=procgen_val_people)          MCR 0.75  SR 1.00  (odg_safe 0.83)
+#   + caution 0.1, tall 1.0 (grid-only tall; _caution sweep) MCR 0.58  SR 1.00  static 1.00/0.00
+#   + caution 0.2, tall 1.0                                   MCR 0.58  SR 1.00  (tie: 0.1 kept, see docs)
+#   + caution 0.1, every hidden obstacle (no tall rule)        MCR 0.21  SR 0.58  static SR 0.87
+#   (+sweep=procgen_val_people_look, tall at any range:)
+#   look_around false, tall 1.0 / 0.9                          MCR 0.54 / 0.62  SR 1.00 / 1.00
+#   look_around true,  tall 1.0                                MCR 0.21  SR 0.96  static 1.00/0.00
+#   look_around true,  tall 0.9                                MCR 0.17  SR 0.92  static 1.00/0.03  <- shipped
+# odg_safe keeps its own row.
 defaults:
   - odg_safe
   - _self_
@@ -13,7 +25,8 @@ method:
   name: odg_people
 mapper:
   bev:
-    tall_m: 1.0   # obstacle points this high mark a cell tall: a standing person (post-map boxes and bins are <= 0.8 m)
+    tall_m: 0.9   # obstacle points this high mark a cell tall: a standing person (post-map boxes and bins are <= 0.8 m);
+                 # the onboard camera (0.25 m up, pitched 10 deg down) sees 0.9 m up beyond ~2.0 m
 memory:
   hidden: true
   movers:
@@ -38,4 +51,4 @@ execution:
   caution_m: 2.0
   caution_deg: 110.0
   caution_min_cells: 3
-  look_around: false   # one turn on the spot before driving off
+  look_around: true   # one turn on the spot before driving off (3.5 s)
