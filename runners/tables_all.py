@@ -159,6 +159,9 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("procgen_val_corner/safe_margin0.05"),
     Tables("procgen_val_corner/safe_margin0.025"),
     Tables("procgen_val_corner/safe_nostatic"),
+    *(Tables(f"procgen_val_people/{v}", ("--ci",)) for v in (
+        "methods", "caution0.1_tall1.0_grid", "caution0.2_tall1.0_grid", "caution0.1_all", "caution0.2_all",
+        "nolook_tall1.0", "nolook_tall0.9", "look_tall1.0", "look_tall0.9")),
     Tables("randobs_mppi", ("--ci",)),
     Tables("randobs_fixed_mppi", ("--ci",)),
     Tables("randobs_reseed_mppi", ("--ci",)),
