@@ -149,3 +149,14 @@ def test_look_around_turns_once_on_the_spot_before_driving():
         assert all(c.v == 0.0 and c.w == 1.9 and c.log["look_around"] for c in cmds[:n])
         assert all(c.v == pytest.approx(0.31) and not c.log["look_around"] for c in cmds[n:])
     assert Execution().look_steps(1.9, 0.25) == 0
+
+
+def test_a_tall_wall_that_the_overhead_map_holds_as_unknown_is_not_hidden():
+    """The overhead camera sees the room's walls edge-on: M holds them UNKNOWN, not OCCUPIED."""
+    from odg.mapping.grid import UNKNOWN
+
+    overhead = OccupancyGrid(np.full((120, 120), FREE, np.int8), (-3.0, -3.0), RES)
+    overhead.grid[79:82, :] = UNKNOWN  # a wall along y = 0.95-1.1 m
+    assert len(_hidden_after_turning(tall=True, overhead=overhead)) == 0
+    far = OccupancyGrid(np.full((20, 20), FREE, np.int8), (-3.0, -3.0), RES)  # the person is off this M
+    assert len(_hidden_after_turning(tall=True, overhead=far)) == 0

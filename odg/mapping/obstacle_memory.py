@@ -26,7 +26,9 @@ seconds:
   not observe (out of the 70° view, occluded or inside the depth gate) that lie off the overhead
   map's obstacles: what could be a person who was seen standing and walks on out of view. Where
   the BEV lists tall points (``mapper.bev.tall_m``), these are the cells seen tall within
-  ``memory_s`` (at any range) and not seen as floor since; otherwise every remembered obstacle. A
+  ``hidden_s`` (default ``memory_s``; at any range) and not seen as floor since; otherwise every
+  remembered obstacle. A person timed to meet the robot has crossed within a few seconds of
+  leaving the view, so ``hidden_s`` bounds how long one sighting keeps the robot cautious. A
   person timed to meet the robot approaches on a constant bearing, and on the people envs that
   bearing is outside the view (docs/safety.md); :meth:`odg.control.execution.Execution.cautious`
   slows the robot near such cells, so the crossing misses it and the person walks into view.
@@ -44,18 +46,21 @@ import cv2
 import numpy as np
 
 from odg.mapping.bev import BEVGrid, three_state
-from odg.mapping.grid import OCCUPIED, OccupancyGrid
+from odg.mapping.grid import FREE, OCCUPIED, OccupancyGrid
 from odg.mapping.mover_tracking import MoverTracker, Track
 
 
 class ObstacleMemory:
     def __init__(self, memory_s: float = 10.0, size_m: float = 30.0, margin: float = 0.05,
                  static_map: bool = False, movers: Mapping | MoverTracker | None = None,
-                 hidden: bool = False) -> None:
+                 hidden: bool = False, hidden_s: float | None = None) -> None:
         if not memory_s > 0 or not size_m > 0:
             raise ValueError(f"memory_s and size_m must be > 0, got {memory_s}, {size_m}")
         self.memory_s, self.size_m, self.margin = float(memory_s), float(size_m), float(margin)
         self.static_map, self.hidden = bool(static_map), bool(hidden)
+        if hidden_s is not None and not hidden_s > 0:
+            raise ValueError(f"memory.hidden_s must be > 0 (or null), got {hidden_s}")
+        self.hidden_s = self.memory_s if hidden_s is None else float(hidden_s)
         if movers is not None and not isinstance(movers, MoverTracker):
             movers = MoverTracker(**dict(movers))
         self.movers: MoverTracker | None = movers
@@ -69,6 +74,8 @@ class ObstacleMemory:
         mover detection ignores dynamic points next to them."""
         self._static = grid
         self._static_near: np.ndarray | None = None
+        self._structure_near: np.ndarray | None = None
+        self._structure_near: np.ndarray | None = None
 
     def reset(self, start_pose, resolution: float = 0.05) -> None:
         self.resolution = float(resolution)
@@ -135,16 +142,16 @@ class ObstacleMemory:
         if bev.tall_xy is None:
             return mem_obst
         tt = self._tall_t[r, c]
-        return ok & (tt >= fresh) & (tt > ft)
+        return ok & (tt >= fresh - self.memory_s + self.hidden_s) & (tt > ft)
 
     def _hidden_body(self, cells: np.ndarray, bx: np.ndarray, by: np.ndarray, pose) -> np.ndarray:
         """Body-frame centres (K, 2) of the remembered, unobserved obstacle ``cells`` that lie off
-        M's obstacles (all of them without a map)."""
+        M's walls and furniture (:meth:`_near_structure`; all of them without a map)."""
         xy = np.stack([bx[cells], by[cells]], axis=-1)
         if self._static is not None and len(xy):
             c, s = math.cos(pose[2]), math.sin(pose[2])
             world = np.stack([pose[0] + c * xy[:, 0] - s * xy[:, 1], pose[1] + s * xy[:, 0] + c * xy[:, 1]], axis=-1)
-            xy = xy[~self._near_static(world)]
+            xy = xy[~self._near_structure(world)]
         return xy
 
     def _static_cells(self, bx: np.ndarray, by: np.ndarray, pose) -> np.ndarray:
@@ -167,6 +174,19 @@ class ObstacleMemory:
             xy = xy[~self._near_static(xy)]
         self.dynamic_xy = xy
         self.movers.update(self.dynamic_xy, t_s)
+
+    def _near_structure(self, xy: np.ndarray, cells: int = 2) -> np.ndarray:
+        """Whether each world point lies within ``cells`` cells of a cell of M that is not FREE, or
+        off M: the room's walls, which the overhead camera sees edge-on and M holds as UNKNOWN, and
+        its furniture, are not people."""
+        if self._structure_near is None:
+            solid = (self._static.grid != FREE).astype(np.uint8)
+            self._structure_near = cv2.dilate(solid, np.ones((2 * cells + 1, 2 * cells + 1), np.uint8)).astype(bool)
+        row, col = self._static.world_to_cell(np.asarray(xy, dtype=np.float64))
+        inside = (row >= 0) & (row < self._static.shape[0]) & (col >= 0) & (col < self._static.shape[1])
+        out = np.ones(row.shape, dtype=bool)
+        out[inside] = self._structure_near[row[inside], col[inside]]
+        return out
 
     def _near_static(self, xy: np.ndarray, cells: int = 2) -> np.ndarray:
         """Whether each world point lies within ``cells`` cells of an OCCUPIED cell of M."""
