@@ -99,10 +99,23 @@ RULES: list[tuple[str, str, str]] = [
     ("execution.sample", "one of first, aligned", ""),
     ("execution.heading", "one of sample, selected", ""),
     ("execution.turn_in_place_deg", "float in (0, 180] | null", "deg"),
+    ("execution.yield_m", "float > 0 | null", "m"),  # odg_people: wait while a mover is this near and no heading is admissible
+    ("execution.caution_v", "float >= 0 | null", "m/s"),  # odg_people: speed cap beside hidden tall obstacles
+    ("execution.caution_m", "float > 0", "m"),
+    ("execution.caution_deg", "float in (0, 180]", "deg"),
+    ("execution.caution_min_cells", "int >= 1", ""),
     # ---------------------------------------------------------------- memory (conf/memory)
     ("memory.memory_s", "float >= 0", "s"),  # forget a cell not seen for this long
     ("memory.size_m", "float > 0", "m"),  # side of the memory square
     ("memory.margin", "float >= 0", "m"),  # ${mapper.bev.margin}
+    ("memory.hidden_s", "float > 0 | null", "s"),  # odg_people: how long one tall sighting counts
+    ("memory.movers.link_m", "float > 0", "m"),  # odg/mapping/mover_tracking.py
+    ("memory.movers.min_points", "int >= 1", ""),
+    ("memory.movers.gate_m", "float > 0", "m"),
+    ("memory.movers.min_hits", "int >= 1", ""),
+    ("memory.movers.min_speed", "float >= 0", "m/s"),
+    ("memory.movers.min_radius", "float > 0", "m"),
+    ("memory.movers.max_radius", "float > 0", "m"),
     # ---------------------------------------------------------------- replanner
     ("replanner.stall_s", "float > 0", "s"),
     ("replanner.min_progress_m", "float >= 0", "m"),
@@ -185,6 +198,7 @@ RULES: list[tuple[str, str, str]] = [
     ("mapper.bev.z_min", "float", "m"),
     ("mapper.bev.z_max", "float > 0", "m"),
     ("mapper.bev.margin", "float >= 0", "m"),
+    ("mapper.bev.tall_m", "float > 0 | null", "m"),  # odg_people: a point this high marks a cell tall (a standing person)
     ("mapper.bev.extent", "float[] > 0", "m"),  # (forward, half width, back) of the BEV window
     # ---------------------------------------------------------------- planner, segmenter
     ("planner.robot_radius", "float > 0", "m"),
