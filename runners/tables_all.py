@@ -161,8 +161,9 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("procgen_val_corner/safe_nostatic"),
     *(Tables(f"procgen_val_people/{v}", ("--ci",)) for v in (
         "methods", "caution0.1_tall1.0_grid", "caution0.2_tall1.0_grid", "caution0.1_all", "caution0.2_all",
-        "nolook_tall1.0", "nolook_tall0.9", "look_tall1.0", "look_tall0.9")),
+        "nolook_tall1.0", "nolook_tall0.9", "look_tall1.0", "look_tall0.9", "shipped")),
     Tables("people_randobs", ("--ci", "--reference", "odg_people")),
+    Tables("people_procgen", ("--ci", "--reference", "odg_people")),
     Tables("randobs_mppi", ("--ci",)),
     Tables("randobs_fixed_mppi", ("--ci",)),
     Tables("randobs_reseed_mppi", ("--ci",)),
