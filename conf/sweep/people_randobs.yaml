@@ -1,7 +1,7 @@
 # @package _global_
 # People on the reported randobs scenes (docs/safety.md): a person crossing each route
 # (env=randobs_dynamic, a new crossing per episode seed), 10 seeds x 3 paths, for odg_people
-# (chosen on the val offices, +sweep=procgen_val_people_caution), odg_safe (the same without the
+# (chosen on the val offices, +sweep=procgen_val_people_caution and _look), odg_safe (the same without the
 # tracker and the caution), odg_full and mppi (the paired baselines), and odg_people without a
 # person (env=randobs: the time cost of yielding, and the static targets).
 #   python run.py -m +sweep=people_randobs hydra/launcher=joblib hydra.launcher.n_jobs=2

@@ -27,11 +27,12 @@ seconds:
   map's obstacles: what could be a person who was seen standing and walks on out of view. Where
   the BEV lists tall points (``mapper.bev.tall_m``), these are the cells seen tall within
   ``hidden_s`` (default ``memory_s``; at any range) and not seen as floor since; otherwise every
-  remembered obstacle. A person timed to meet the robot has crossed within a few seconds of
-  leaving the view, so ``hidden_s`` bounds how long one sighting keeps the robot cautious. A
-  person timed to meet the robot approaches on a constant bearing, and on the people envs that
-  bearing is outside the view (docs/safety.md); :meth:`odg.control.execution.Execution.cautious`
-  slows the robot near such cells, so the crossing misses it and the person walks into view.
+  remembered obstacle. A person timed to meet the robot approaches on a constant bearing, and
+  on the people envs that bearing is outside the view (docs/safety.md);
+  :meth:`odg.control.execution.Execution.cautious` slows the robot near such cells, so the
+  crossing misses it and the person walks into view. Such a person has crossed within a few
+  seconds of leaving the view, so ``hidden_s`` bounds how long one sighting keeps the robot
+  cautious.
 
 The memory grid is a fixed square of ``size_m`` centred at the start pose (observations beyond
 it are dropped), at the BEV's resolution. Numpy, and OpenCV for the one dilation of M.
@@ -67,15 +68,13 @@ class ObstacleMemory:
         self.dynamic_xy = np.zeros((0, 2))
         self._obst_t = self._free_t = None
         self._static: OccupancyGrid | None = None
-        self._static_near: np.ndarray | None = None
+        self._near: dict[str, np.ndarray] = {}  # M's masks dilated by _near_map, per kind
 
     def set_map(self, grid: OccupancyGrid | None) -> None:
         """The overhead map M: ``static_map`` writes its OCCUPIED cells into every BEV, and the
         mover detection ignores dynamic points next to them."""
         self._static = grid
-        self._static_near: np.ndarray | None = None
-        self._structure_near: np.ndarray | None = None
-        self._structure_near: np.ndarray | None = None
+        self._near = {}
 
     def reset(self, start_pose, resolution: float = 0.05) -> None:
         self.resolution = float(resolution)
@@ -90,9 +89,7 @@ class ObstacleMemory:
         self.dynamic_xy = np.zeros((0, 2))
 
     def _index(self, bx: np.ndarray, by: np.ndarray, pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        c, s = math.cos(pose[2]), math.sin(pose[2])
-        wx = pose[0] + c * bx - s * by
-        wy = pose[1] + s * bx + c * by
+        wx, wy = _to_world(pose, bx, by)
         col = np.floor((wx - self._origin[0]) / self.resolution).astype(np.int64)
         row = np.floor((wy - self._origin[1]) / self.resolution).astype(np.int64)
         ok = (row >= 0) & (row < self._n) & (col >= 0) & (col < self._n)
@@ -133,32 +130,28 @@ class ObstacleMemory:
         return BEVGrid(states=states, resolution=bev.resolution, origin_xy=bev.origin_xy, floor=floor,
                        obstacle_raw=obst, seen_floor=cur_floor, seen_obstacle=cur_obst,
                        movers_xy=None if self.movers is None else self._movers_body(pose, t_s),
-                       hidden_xy=self._hidden_body(self._candidates(mem_obst, ok, r, c, ft, fresh, bev) & ~seen,
+                       hidden_xy=self._hidden_body(self._candidates(mem_obst, ok, r, c, ft, t_s, bev) & ~seen,
                                                    bx, by, pose) if self.hidden else None)
 
-    def _candidates(self, mem_obst, ok, r, c, ft, fresh: float, bev: BEVGrid) -> np.ndarray:
-        """BEV cells that may hold a person: seen tall since ``fresh`` and not floor since, or,
-        where the BEV lists no tall points, every remembered obstacle."""
+    def _candidates(self, mem_obst, ok, r, c, ft, t_s: float, bev: BEVGrid) -> np.ndarray:
+        """BEV cells that may hold a person: seen tall within ``hidden_s`` and not floor since,
+        or, where the BEV lists no tall points, every remembered obstacle."""
         if bev.tall_xy is None:
             return mem_obst
         tt = self._tall_t[r, c]
-        return ok & (tt >= fresh - self.memory_s + self.hidden_s) & (tt > ft)
+        return ok & (tt >= t_s - self.hidden_s) & (tt > ft)
 
     def _hidden_body(self, cells: np.ndarray, bx: np.ndarray, by: np.ndarray, pose) -> np.ndarray:
         """Body-frame centres (K, 2) of the remembered, unobserved obstacle ``cells`` that lie off
-        M's walls and furniture (:meth:`_near_structure`; all of them without a map)."""
+        M's walls and furniture (:meth:`_near_map`; all of them without a map)."""
         xy = np.stack([bx[cells], by[cells]], axis=-1)
         if self._static is not None and len(xy):
-            c, s = math.cos(pose[2]), math.sin(pose[2])
-            world = np.stack([pose[0] + c * xy[:, 0] - s * xy[:, 1], pose[1] + s * xy[:, 0] + c * xy[:, 1]], axis=-1)
-            xy = xy[~self._near_structure(world)]
+            xy = xy[~self._near_map("structure", np.stack(_to_world(pose, xy[:, 0], xy[:, 1]), axis=-1))]
         return xy
 
     def _static_cells(self, bx: np.ndarray, by: np.ndarray, pose) -> np.ndarray:
         """BEV cells (body-frame centres ``bx, by``) whose world point is OCCUPIED in M."""
-        c, s = math.cos(pose[2]), math.sin(pose[2])
-        world = np.stack([pose[0] + c * bx - s * by, pose[1] + s * bx + c * by], axis=-1)
-        return _lookup(self._static.grid == OCCUPIED, self._static, world)
+        return _lookup(self._static.grid == OCCUPIED, self._static, np.stack(_to_world(pose, bx, by), axis=-1))
 
     @property
     def tracks(self) -> list[Track]:
@@ -171,29 +164,19 @@ class ObstacleMemory:
         dyn = (ft >= t_s - self.movers.floor_window_s) & (ft > ot)
         xy = self._origin + (np.stack([cols[dyn], rows[dyn]], axis=-1) + 0.5) * self.resolution
         if self._static is not None and len(xy):  # the foot of a wall the map holds is not a person
-            xy = xy[~self._near_static(xy)]
+            xy = xy[~self._near_map("occupied", xy)]
         self.dynamic_xy = xy
         self.movers.update(self.dynamic_xy, t_s)
 
-    def _near_structure(self, xy: np.ndarray, cells: int = 2) -> np.ndarray:
-        """Whether each world point lies within ``cells`` cells of a cell of M that is not FREE, or
-        off M: the room's walls, which the overhead camera sees edge-on and M holds as UNKNOWN, and
-        its furniture, are not people."""
-        if self._structure_near is None:
-            solid = (self._static.grid != FREE).astype(np.uint8)
-            self._structure_near = cv2.dilate(solid, np.ones((2 * cells + 1, 2 * cells + 1), np.uint8)).astype(bool)
-        row, col = self._static.world_to_cell(np.asarray(xy, dtype=np.float64))
-        inside = (row >= 0) & (row < self._static.shape[0]) & (col >= 0) & (col < self._static.shape[1])
-        out = np.ones(row.shape, dtype=bool)
-        out[inside] = self._structure_near[row[inside], col[inside]]
-        return out
-
-    def _near_static(self, xy: np.ndarray, cells: int = 2) -> np.ndarray:
-        """Whether each world point lies within ``cells`` cells of an OCCUPIED cell of M."""
-        if self._static_near is None:
-            occ = (self._static.grid == OCCUPIED).astype(np.uint8)
-            self._static_near = cv2.dilate(occ, np.ones((2 * cells + 1, 2 * cells + 1), np.uint8)).astype(bool)
-        return _lookup(self._static_near, self._static, xy)
+    def _near_map(self, kind: str, xy: np.ndarray, cells: int = 2) -> np.ndarray:
+        """Whether each world point lies within ``cells`` cells of M's ``kind`` cells:
+        ``"occupied"`` (its OCCUPIED cells; False off M), or ``"structure"`` (every cell not FREE,
+        True off M: the room's walls, which the overhead camera sees edge-on and M holds as
+        UNKNOWN, and its furniture, are not people). Each dilation is made once per map."""
+        if kind not in self._near:
+            solid = self._static.grid == OCCUPIED if kind == "occupied" else self._static.grid != FREE
+            self._near[kind] = cv2.dilate(solid.astype(np.uint8), np.ones((2 * cells + 1, 2 * cells + 1), np.uint8)).astype(bool)
+        return _lookup(self._near[kind], self._static, xy, outside=kind == "structure")
 
     def _predicted_cells(self, bx: np.ndarray, by: np.ndarray, pose, t_s: float) -> np.ndarray:
         """BEV cells (body-frame centres) inside a disc a mover will sweep over the horizon."""
@@ -209,13 +192,19 @@ class ObstacleMemory:
         return _to_body(pose, np.asarray(now).reshape(-1, 2))
 
 
-def _lookup(mask: np.ndarray, grid: OccupancyGrid, xy: np.ndarray) -> np.ndarray:
-    """``mask`` (a raster of ``grid``'s shape) at world points ``xy`` (..., 2); False off the grid."""
-    row, col = grid.world_to_cell(xy)
+def _lookup(mask: np.ndarray, grid: OccupancyGrid, xy: np.ndarray, outside: bool = False) -> np.ndarray:
+    """``mask`` (a raster of ``grid``'s shape) at world points ``xy`` (..., 2); ``outside`` off the grid."""
+    row, col = grid.world_to_cell(np.asarray(xy, dtype=np.float64))
     inside = (row >= 0) & (row < grid.shape[0]) & (col >= 0) & (col < grid.shape[1])
-    out = np.zeros(row.shape, dtype=bool)
+    out = np.full(row.shape, outside, dtype=bool)
     out[inside] = mask[row[inside], col[inside]]
     return out
+
+
+def _to_world(pose, bx: np.ndarray, by: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """World (x, y) of body-frame points ``bx, by`` at ``pose``."""
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    return pose[0] + c * bx - s * by, pose[1] + s * bx + c * by
 
 
 def _to_body(pose, xy: np.ndarray) -> np.ndarray:
