@@ -116,6 +116,7 @@ RULES: list[tuple[str, str, str]] = [
     ("memory.movers.min_speed", "float >= 0", "m/s"),
     ("memory.movers.min_radius", "float > 0", "m"),
     ("memory.movers.max_radius", "float > 0", "m"),
+    ("memory.movers.quiet_s", "float > 0 | null", "s"),  # a dynamic cell held no obstacle this long before
     # ---------------------------------------------------------------- replanner
     ("replanner.stall_s", "float > 0", "s"),
     ("replanner.min_progress_m", "float >= 0", "m"),

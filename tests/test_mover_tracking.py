@@ -82,11 +82,13 @@ def _frame(robot_pose, person_xy, extent=(3.0, 3.0, 3.0)) -> BEVGrid:
     return BEVGrid(three_state(floor, obstacle, R + MARGIN, RES), RES, origin, floor=floor, obstacle_raw=obstacle)
 
 
-def test_memory_tracks_a_crossing_person_and_blocks_where_they_will_be():
-    """A robot at rest facing +x; a person crosses 1.5 m ahead from y = -0.8 toward +y at 0.5 m/s."""
+@pytest.mark.parametrize("quiet_s", [None, 2.0])
+def test_memory_tracks_a_crossing_person_and_blocks_where_they_will_be(quiet_s):
+    """A robot at rest facing +x; a person crosses 1.5 m ahead from y = -0.8 toward +y at 0.5 m/s
+    (with ``quiet_s`` too: the floor a person steps onto held no obstacle before)."""
     pose = (0.0, 0.0, 0.0)
     results = {}
-    for movers in (None, {}):
+    for movers in (None, {"quiet_s": quiet_s}):
         mem = ObstacleMemory(memory_s=10.0, size_m=12.0, margin=MARGIN, movers=movers)
         mem.reset(pose)
         for k in range(7):
@@ -100,6 +102,38 @@ def test_memory_tracks_a_crossing_person_and_blocks_where_they_will_be():
     ahead = np.array([[1.5, 0.7]])  # the person is at y ~ 0.0 now; 1.4 s later at 0.7
     assert results[True].lookup(ahead)[0] != OBSTACLE  # without tracking: only where they are and were
     assert results[False].lookup(ahead)[0] == OBSTACLE
+
+
+def _flicker(robot_pose, k: int) -> BEVGrid:
+    """A static disc 1.5 m ahead whose visible face falls one cell farther out every other frame
+    (a face point leaving its edge cell and coming back as the viewpoint moves)."""
+    bev = _frame(robot_pose, (1.5, 0.0))
+    if k % 2:
+        bev = _frame(robot_pose, (1.5, 0.0))
+        bx, by = bev.cell_centres()
+        d = np.hypot(bx - 1.5, by)
+        ahead = bev.floor | bev.obstacle_raw
+        obstacle, floor = ahead & (np.abs(d - 0.30) < RES * 0.75), ahead & (d > 0.30 + RES)
+        bev = BEVGrid(three_state(floor, obstacle, R + MARGIN, RES), RES, bev.origin_xy, floor=floor,
+                      obstacle_raw=obstacle)
+    return bev
+
+
+def test_quiet_s_drops_the_flickering_edge_of_a_static_obstacle():
+    pose = (0.0, 0.0, 0.0)
+    counts = {}
+    for quiet_s in (None, 2.0):
+        mem = ObstacleMemory(memory_s=10.0, size_m=12.0, margin=MARGIN, movers={"quiet_s": quiet_s})
+        mem.reset(pose)
+        counts[quiet_s] = []
+        for k in range(8):
+            mem.update(_flicker(pose, k), pose, 0.25 * k, R)
+            counts[quiet_s].append(len(mem.dynamic_xy))
+    assert counts[None][1] > 0 and counts[2.0][1] == counts[None][1]  # the first flip: never an obstacle before
+    assert min(counts[None][3::2]) > 0  # without quiet_s the edge reads as dynamic at every return
+    assert max(counts[2.0][2:]) == 0
+    with pytest.raises(ValueError, match="movers.quiet_s must be > 0"):
+        MoverTracker(quiet_s=0.0)
 
 
 def test_yield_waits_only_without_a_heading_and_with_a_mover_near():

@@ -4,7 +4,10 @@ No ground-truth mover position reaches a method. The obstacle memory
 (:mod:`odg.mapping.obstacle_memory`) registers every frame in the odometry frame. There, an
 obstacle point in a cell that was seen as floor within the last ``floor_window_s`` is
 **dynamic**: something stands where the floor was just seen. A static obstacle seen for the
-first time is not, since its cells were never floor.
+first time is not, since its cells were never floor. With ``quiet_s`` set, the cell must also
+have held no obstacle in the ``quiet_s`` before: the edge cells of a static box flicker between
+floor and obstacle as the viewpoint moves (a face point leaves the cell, then returns), while the
+floor a walking person steps onto was clear for longer.
 
 This module does four things with those cells:
 1. It clusters the dynamic points of a frame: single linkage at ``link_m``, keeping clusters of
@@ -77,12 +80,15 @@ class MoverTracker:
     def __init__(self, floor_window_s: float = 1.0, link_m: float = 0.15, min_points: int = 3,
                  gate_m: float = 0.6, window_s: float = 1.0, max_age_s: float = 1.0, min_hits: int = 3,
                  min_speed: float = 0.1, horizon_s: float = 2.0, horizon_step_s: float = 0.25,
-                 min_radius: float = 0.15, max_radius: float = 0.4) -> None:
+                 min_radius: float = 0.15, max_radius: float = 0.4, quiet_s: float | None = None) -> None:
         for name, v in (("floor_window_s", floor_window_s), ("link_m", link_m), ("gate_m", gate_m),
                         ("window_s", window_s), ("max_age_s", max_age_s), ("horizon_step_s", horizon_step_s),
                         ("max_radius", max_radius)):
             if not v > 0:
                 raise ValueError(f"movers.{name} must be > 0, got {v}")
+        if quiet_s is not None and not quiet_s > 0:
+            raise ValueError(f"movers.quiet_s must be > 0 (or null), got {quiet_s}")
+        self.quiet_s = None if quiet_s is None else float(quiet_s)
         self.floor_window_s, self.link_m, self.min_points = float(floor_window_s), float(link_m), int(min_points)
         self.gate_m, self.window_s, self.max_age_s = float(gate_m), float(window_s), float(max_age_s)
         self.min_hits, self.min_speed = int(min_hits), float(min_speed)

@@ -159,9 +159,12 @@ class ObstacleMemory:
 
     def _track(self, rows: np.ndarray, cols: np.ndarray, t_s: float) -> None:
         """Dynamic cells of this frame's obstacle points (floor seen there within the window and
-        after the cell last held an obstacle) -> the tracker."""
+        after the cell last held an obstacle; with ``quiet_s``, no obstacle there in the ``quiet_s``
+        before either: not an edge that flickers) -> the tracker."""
         ft, ot = self._free_t[rows, cols], self._obst_t[rows, cols]
         dyn = (ft >= t_s - self.movers.floor_window_s) & (ft > ot)
+        if self.movers.quiet_s is not None:
+            dyn &= ot < t_s - self.movers.quiet_s
         xy = self._origin + (np.stack([cols[dyn], rows[dyn]], axis=-1) + 0.5) * self.resolution
         if self._static is not None and len(xy):  # the foot of a wall the map holds is not a person
             xy = xy[~self._near_map("occupied", xy)]
