@@ -127,6 +127,8 @@ RULES: list[tuple[str, str, str]] = [
     ("replanner.clear_start_m", "float >= 0", "m"),
     ("replanner.robot_radius", "float > 0", "m"),
     ("replanner.bev_margin", "float >= 0", "m"),
+    ("replanner.repeat_block_m", "float > 0 | null", "m"),  # close a passage where a stall repeats
+    ("replanner.block_len_m", "float > 0", "m"),
     # ---------------------------------------------------------------- local planner (conf/local_planner)
     ("local_planner.max_v", "float > 0", "m/s"),  # ${robot.max_v}
     ("local_planner.max_w", "float > 0", "rad/s"),  # ${robot.max_w}

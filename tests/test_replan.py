@@ -200,7 +200,37 @@ def test_start_inside_a_marked_margin_is_cleared_for_the_retry():
     assert calls[-1][1] == {"clear_start_radius": 0.3} and "clear_start_radius" not in calls[0][1]
 
 
+def _two_gaps() -> OccupancyGrid:
+    """A 4 x 2.4 m room cut at x = 1.95..2.05 by a wall with two gaps: 0.55 m below, 0.45 m above."""
+    grid = free_room()
+    g = grid.grid.copy()
+    g[int(0.6 / RES):int(1.9 / RES), int(1.95 / RES):int(2.05 / RES)] = OCCUPIED
+    return OccupancyGrid(g, grid.origin_xy, RES)
+
+
+@pytest.mark.parametrize("repeat_block_m", [None, 0.5])
+def test_a_stall_repeated_at_one_place_closes_that_passage(repeat_block_m):
+    grid = _two_gaps()
+    seg = straight(grid)
+    assert seg.points[:, 1].min() < 0.6  # the plan takes the wider gap, below
+    calls = []
+    rp = _replanner(grid, seg, calls, stall_s=1.0, cooldown_s=0.0, repeat_block_m=repeat_block_m)
+    pose = np.array([1.5, 0.5, 0.0])  # stuck before the lower gap (the BEV refuses it, say)
+    new = [rp.observe(pose, None, False, k * 0.25) for k in range(9)]  # stalls at 1 s and 2 s
+    plans = [n for n in new if n is not None]
+    assert len(plans) == 2 and [e.reason for e in rp.events] == ["stall", "stall"]
+    assert plans[0].points[:, 1].min() < 0.6  # the first replan goes back through the same gap
+    if repeat_block_m is None:
+        assert plans[1].points[:, 1].max() < 1.9 and "blocked_cells" not in rp.events[1].to_dict()
+    else:
+        assert plans[1].points[:, 1].max() > 1.9  # the passage that failed twice is closed: above
+        assert rp.events[0].blocked_cells == 0 and rp.events[1].to_dict()["blocked_cells"] > 0
+        assert rp.onboard_obstacles_xy().shape == (0, 2)  # a closed passage is no seen obstacle
+
+
 def test_bad_parameters_are_one_line():
+    with pytest.raises(OdgError, match="replanner.repeat_block_m"):
+        OnboardReplanner(repeat_block_m=0.0, robot_radius=R)
     with pytest.raises(OdgError, match="replanner.stall_s"):
         OnboardReplanner(stall_s=0, robot_radius=R)
     with pytest.raises(OdgError, match="replanner.max_range_m"):

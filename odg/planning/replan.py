@@ -28,7 +28,14 @@ returns None, so the paper's loop follows its one plan. The interface is :class:
   position to the goal; the same segmenter segments the new path. If the robot stands within its
   radius of a marked cell (it stalled against it) the start would be lethal: the planner is then
   asked again with the cells within ``clear_start_m`` of the start cleared. When no path exists
-  the old one is kept and the attempt is repeated after ``cooldown_s``.
+  the old one is kept and the attempt is repeated after ``cooldown_s``;
+* ``repeat_block_m`` (off by default): a stall that starts within ``repeat_block_m`` of where an
+  earlier stall started means the new plan led back into the passage the robot could not pass
+  (the planner admits a gap of twice the robot radius; the BEV asks for its margin on top, and
+  sees what M does not). The current route's next ``block_len_m`` beyond ``clear_start_m`` is
+  then closed in M for the rest of the episode (a one-cell-wide line, which the planner inflates
+  by the robot radius), so the replan takes another way: a recovery that escalates only where
+  one failed, unlike closing every gap the robot sees (``marks="closing"``).
 """
 
 from __future__ import annotations
@@ -59,6 +66,7 @@ class ReplanEvent:
     marked_cells: int
     segmentation: Segmentation | None = None
     error: str = ""
+    blocked_cells: int = 0  # cells of failed passages closed so far (repeat_block_m)
 
     @property
     def ok(self) -> bool:
@@ -68,6 +76,8 @@ class ReplanEvent:
         d = {"t_s": float(self.t_s), "reason": self.reason, "ok": self.ok,
              "start": [float(v) for v in self.start_xy], "marked_cells": int(self.marked_cells),
              "error": self.error}
+        if self.blocked_cells:
+            d["blocked_cells"] = int(self.blocked_cells)
         if self.segmentation is not None:
             d["planned_path"] = self.segmentation.points.tolist()
             d["breakpoints"] = [int(b) for b in self.segmentation.breakpoints]
@@ -133,6 +143,8 @@ class OnboardReplanner:
         robot_radius: float,
         bev_margin: float = 0.05,
         marks: str = "closing",
+        repeat_block_m: float | None = None,
+        block_len_m: float = 1.0,
     ) -> None:
         for name, v in (("stall_s", stall_s), ("no_heading_s", no_heading_s)):
             if not v > 0:
@@ -144,6 +156,10 @@ class OnboardReplanner:
                 raise OdgError(f"replanner.{name} must be >= 0, got {v}")
         if marks not in MARKS:
             raise OdgError(f"replanner.marks must be one of {', '.join(MARKS)}, got {marks!r}")
+        if repeat_block_m is not None and not repeat_block_m > 0:
+            raise OdgError(f"replanner.repeat_block_m must be > 0 (or null: off), got {repeat_block_m}")
+        if not block_len_m > 0:
+            raise OdgError(f"replanner.block_len_m must be > 0, got {block_len_m}")
         if max_range_m is not None and not max_range_m > 0:
             raise OdgError(f"replanner.max_range_m must be > 0 (or null for the whole BEV), got {max_range_m}")
         self.stall_s = float(stall_s)
@@ -155,6 +171,8 @@ class OnboardReplanner:
         self.clear_start_m = float(clear_start_m)
         self.deflate_m = float(robot_radius) + float(bev_margin)  # the BEV's own inflation
         self.marks = marks
+        self.repeat_block_m = None if repeat_block_m is None else float(repeat_block_m)
+        self.block_len_m = float(block_len_m)
         self.events: list[ReplanEvent] = []
         self._grid: OccupancyGrid | None = None
 
@@ -165,6 +183,7 @@ class OnboardReplanner:
         self._goal = np.asarray(goal_xy, dtype=np.float64)[:2]
         self._planner, self._segmenter = planner, segmenter
         self._marks = np.zeros(grid.shape, dtype=bool)
+        self._blocked = np.zeros(grid.shape, dtype=bool)
         self.events = []
         self._last_attempt: float | None = None
         self._follow(segmentation)
@@ -226,6 +245,7 @@ class OnboardReplanner:
         if self.mark_radius_m > 0 and marks.any():
             k = inflation_kernel(self.mark_radius_m, self._grid.resolution)
             marks = cv2.dilate(marks.astype(np.uint8), k).astype(bool)
+        marks = marks | self._blocked
         return OccupancyGrid(np.where(marks, OCCUPIED, self._grid.grid), self._grid.origin_xy,
                              self._grid.resolution)
 
@@ -238,6 +258,9 @@ class OnboardReplanner:
         """Plan on :meth:`updated_grid` from ``pose``; the new segmentation, or None (old kept)."""
         self._last_attempt = t_s
         start = np.asarray(pose, dtype=np.float64)[:2]
+        if reason == "stall" and self.repeat_block_m is not None and any(
+                e.reason == "stall" and np.hypot(*(start - e.start_xy)) <= self.repeat_block_m for e in self.events):
+            self._block_ahead()
         grid = self.updated_grid()
         seg, err = None, ""
         try:
@@ -251,10 +274,26 @@ class OnboardReplanner:
         except PlanningError as e:
             err = str(e)
         self.events.append(ReplanEvent(float(t_s), reason, (float(start[0]), float(start[1])),
-                                       int(self._marks.sum()), seg, err))
+                                       int(self._marks.sum()), seg, err, int(self._blocked.sum())))
         if seg is not None:
             self._follow(seg, t_s)
         return seg
+
+    def _block_ahead(self) -> None:
+        """Close the current route from ``clear_start_m`` to ``clear_start_m + block_len_m`` past
+        the robot's progress along it: its points every half cell, each cell and its 8 neighbours."""
+        tr = self._tracker
+        arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(tr.points, axis=0).T))])
+        lo = tr.progress_m + self.clear_start_m
+        s = np.arange(lo, min(lo + self.block_len_m, arc[-1]), self._grid.resolution / 2)
+        if not len(s):
+            return
+        xy = np.stack([np.interp(s, arc, tr.points[:, 0]), np.interp(s, arc, tr.points[:, 1])], axis=-1)
+        row, col = self._grid.world_to_cell(xy)
+        inside = (row >= 0) & (row < self._grid.shape[0]) & (col >= 0) & (col < self._grid.shape[1])
+        line = np.zeros(self._grid.shape, dtype=np.uint8)
+        line[row[inside], col[inside]] = 1
+        self._blocked |= cv2.dilate(line, np.ones((3, 3), np.uint8)).astype(bool)
 
     def _follow(self, seg: Segmentation, t_s: float | None = None) -> None:
         """Judge progress on ``seg`` from sim time ``t_s`` on (None: from the next observation)."""
