@@ -49,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--methods", default="mppi,odg_full,odg_plus_geo")
     ap.add_argument("--worlds", default="0,123", help="BARN worlds (0-249)")
     ap.add_argument("--scenes", default="randobs:1", help="non-BARN scenes as env:path (the first is the base)")
-    ap.add_argument("--reference", default=None, help="a method in --methods: print each method's cycle over its")
+    ap.add_argument("--reference", default=None, help="a method in --methods: print each method's cycle over this one's")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--budget", type=float, default=20.0, help="episode.time_budget_s (s of sim time)")
     add_json_argument(ap, __file__)

@@ -33,22 +33,30 @@ def summary_markdown(records: list[dict]) -> str:
             by_method[r["method"]].append(r)
     lines = ["## Contacts with people (contact onsets; one cause each)", "",
              "| method | episodes | with a contact | contacts | " + " | ".join(CAUSES)
-             + " | never_seen, in view earlier | from side or rear | hidden at onset | robot speed at onset [m/s] (median) |",
-             "|" + "---|" * (len(CAUSES) + 8)]
+             + " | never_seen, in view earlier | in view earlier, top past tall_m | from side or rear "
+             "| hidden at onset | caution in window | robot speed at onset [m/s] (median) |",
+             "|" + "---|" * (len(CAUSES) + 10)]
     for m in ordered_methods(list(by_method)):
         rs = by_method[m]
         counts, cases = breakdown(rs)
         speed = np.median([c.robot_speed_mps for c in cases]) if cases else float("nan")
+        logged = [c.caution_in_window for c in cases if c.caution_in_window is not None]
+        caution = sum(logged) if logged else "–"  # no caution log: the method has no caution, or an archive
+        talls = [c.tall_before_window for c in cases if c.tall_before_window is not None]
+        tall = sum(talls) if talls else "–"  # the method has no tall_m
         lines.append(f"| {m} | {len(rs)} | {sum(1 for r in rs if r.get('moving_collisions'))} | {len(cases)} | "
                      + " | ".join(str(counts[c]) for c in CAUSES)
-                     + f" | {sum(c.cause == 'never_seen' and c.seen_before_window for c in cases)}"
+                     + f" | {sum(c.cause == 'never_seen' and c.seen_before_window for c in cases)} | {tall}"
                      f" | {sum(c.from_side_or_rear for c in cases)} | {sum(c.hidden_at_onset for c in cases)} "
-                     f"| {speed:.2f} |")
+                     f"| {caution} | {speed:.2f} |")
     lines += ["", "In view: the mover's disc inside the onboard camera's frustum, beyond the depth gate and "
               "inside the BEV grid, at some step of the 8 before the onset (from the true pose and the "
               "mover's schedule in the record). Tracked: a confirmed track of the method's tracker within "
               "0.5 m of the mover (the per-step log; archives carry none). From side or rear: the contact "
-              "point outside the camera's horizontal field of view at the onset. In view earlier: in view at "
+              "point outside the camera's horizontal field of view at the onset. Caution in window: odg_people's "
+              "speed cap on at some step of the 8 (the per-step log). Top past tall_m: in view earlier from far "
+              "enough that the image's upper edge at the person's near surface reached the method's "
+              "mapper.bev.tall_m (the BEV could list it as tall). In view earlier: in view at "
               "some step between the episode's start and those 8 (a person seen, who then left the view). Robot speed: its true "
               "speed over the step before. Causes and flags: odg/analysis/mover_contacts.py."]
     return "\n".join(lines) + "\n"

@@ -3,6 +3,8 @@ hand: the mover's schedule as the simulator runs it, and each cause from the geo
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -50,6 +52,11 @@ def test_a_person_walking_in_beside_the_robot_was_never_seen():
     assert case.cause == "never_seen"
     assert case.hidden_at_onset and case.from_side_or_rear
     assert all(v == "side" for v in case.views)
+    assert case.caution_in_window is None  # no per-step caution log
+    late = {"caution": [False] * 6 + [True] + [False] * 3}  # step 7: inside the window (steps 1-8)
+    assert classify(_record(mover, log=late))[0].caution_in_window is True
+    after = {"caution": [False] * 8 + [True] * 2}  # only after the onset
+    assert classify(_record(mover, log=after))[0].caution_in_window is False
 
 
 def test_a_person_ahead_is_seen_and_the_cause_is_the_tracker():
@@ -73,6 +80,21 @@ def test_a_person_ahead_is_seen_and_the_cause_is_the_tracker():
     standing = {"movers": [[[2.0, 0.0]] for _ in range(10)]}
     (stopped,) = classify(_record(ahead, v=0.0, config=TRACKER, log=standing))
     assert stopped.cause == "tracked_robot_stopped" and stopped.robot_speed_mps == 0.0
+
+
+def test_a_person_seen_earlier_is_tall_only_from_far_enough():
+    """The image's upper edge (camera 0.25 m up, pitched 10 deg down, 27.7 deg half vfov) reaches
+    0.9 m at ~2.0 m from the camera: a person standing 3 m ahead shows as tall, one at 2.2 m not."""
+    cfg = {"mapper": {"bev": {"tall_m": 0.9}}}
+    far = _mover((3.0, 0.0), (3.0, 0.0), speed=0.0, start_t=None)
+    near = _mover((2.2, 0.0), (2.2, 0.0), speed=0.0, start_t=None)
+    (f,) = classify(_record(far, config=cfg, onset=10), window=2)
+    (n,) = classify(_record(near, config=cfg, onset=10), window=2)
+    assert f.seen_before_window and f.tall_before_window is True
+    assert n.seen_before_window and n.tall_before_window is False
+    assert classify(_record(far, onset=10), window=2)[0].tall_before_window is None  # no tall_m
+    from odg.analysis.collision_causes import Camera
+    assert Camera().top_height((0.0, 0.0, 0.0), (2.0 + 0.18 + 0.25, 0.0), 0.25) == pytest.approx(0.25 + 2.0 * math.tan(math.radians(27.72 - 10)), abs=2e-3)
 
 
 def test_breakdown_counts_every_cause():

@@ -62,6 +62,14 @@ class Camera:
     def vfov_deg(self) -> float:
         return PinholeIntrinsics.from_hfov(self.width, self.height, self.hfov_deg).vfov_deg
 
+    def top_height(self, pose, centre_xy, radius: float) -> float:
+        """Height (m) of the image's upper edge above the floor at the near surface of a disc
+        (``centre_xy``, ``radius``) seen from robot ``pose``: the highest point the camera can see there."""
+        x, y, yaw = pose
+        cam = np.array([x + self.mount_xyz[0] * math.cos(yaw), y + self.mount_xyz[0] * math.sin(yaw)])
+        dist = max(0.0, float(np.hypot(*(np.asarray(centre_xy, dtype=np.float64) - cam))) - radius)
+        return float(self.mount_xyz[2] + dist * math.tan(math.radians(self.vfov_deg / 2 - self.pitch_deg)))
+
     @classmethod
     def from_config(cls, cfg: dict) -> "Camera":
         cam, bev = cfg.get("camera", {}), (cfg.get("mapper", {}) or {}).get("bev", {})

@@ -32,7 +32,11 @@ Each contact gets one cause, the first that applies:
 Flags beside the cause: ``from_side_or_rear`` (the contact point outside the camera's horizontal
 field of view at the onset), ``hidden_at_onset`` (the mover not in view at the onset step) and
 ``seen_before_window`` (in view at some step from the episode's start to the window: a person seen
-earlier, standing or walking, who then left the view).
+earlier, standing or walking, who then left the view) and ``caution_in_window`` (the per-step
+log's ``caution``, odg_people's speed cap beside a hidden tall obstacle, on at some step of the
+window; None without that log) and ``tall_before_window`` (seen earlier from far enough that the
+camera's upper edge, at the person's near surface, reached the method's ``mapper.bev.tall_m``:
+the BEV could list the person as tall; None for a method without ``tall_m``).
 """
 
 from __future__ import annotations
@@ -83,6 +87,8 @@ class MoverContact:
     from_side_or_rear: bool = False
     hidden_at_onset: bool = False
     seen_before_window: bool = False
+    caution_in_window: bool | None = None
+    tall_before_window: bool | None = None
 
     def to_dict(self) -> dict:
         return dict(self.__dict__)
@@ -116,8 +122,13 @@ def classify(record: dict, window: int = 8, track_tol_m: float = 0.5, stopped_mp
                 est = np.asarray(tracks[s - 1] if s - 1 < len(tracks) else [], dtype=np.float64).reshape(-1, 2)
                 near = est.size and np.hypot(*(est - body_xy(odom[s - 1], centre)).T).min() <= track_tol_m
                 tracked.append(bool(near))
-        before = any(visibility(traj[s - 1], disc(mover_position(m, (s - 1) * dt), float(m["radius"])),
-                                float(m["height"]), cam) == "in_view" for s in range(1, steps[0]))
+        earlier = [s for s in range(1, steps[0]) if visibility(
+            traj[s - 1], disc(mover_position(m, (s - 1) * dt), float(m["radius"])), float(m["height"]), cam) == "in_view"]
+        before = bool(earlier)
+        tall_m = ((record.get("config", {}).get("mapper") or {}).get("bev") or {}).get("tall_m")
+        tall = None if tall_m is None else any(
+            cam.top_height(traj[s - 1], mover_position(m, (s - 1) * dt), float(m["radius"])) >= float(tall_m)
+            for s in earlier)
         i = max(1, min(onset - 1, len(traj) - 1))  # the step before the onset's (a mover shoves the robot in it)
         speed = float(np.hypot(*(traj[i, :2] - traj[i - 1, :2]))) / dt
         x, y, yaw = traj[onset - 1]
@@ -133,9 +144,13 @@ def classify(record: dict, window: int = 8, track_tol_m: float = 0.5, stopped_mp
             cause = "seen_not_tracked"
         else:
             cause = "tracked_robot_stopped" if speed < stopped_mps else "tracked_robot_moving"
+        caution = log.get("caution")
         out.append(MoverContact(name, e["body"], onset, cause, views, tracked, round(speed, 3), float(m["speed"]),
                                 round(bearing, 1), from_side_or_rear=abs(bearing) > cam.hfov_deg / 2,
-                                hidden_at_onset=views[-1] != "in_view", seen_before_window=before))
+                                hidden_at_onset=views[-1] != "in_view", seen_before_window=before,
+                                tall_before_window=tall,
+                                caution_in_window=None if caution is None else
+                                any(bool(caution[s - 1]) for s in steps if s - 1 < len(caution))))
     return out
 
 
