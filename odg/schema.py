@@ -109,6 +109,7 @@ RULES: list[tuple[str, str, str]] = [
     ("memory.size_m", "float > 0", "m"),  # side of the memory square
     ("memory.margin", "float >= 0", "m"),  # ${mapper.bev.margin}
     ("memory.hidden_s", "float > 0 | null", "s"),  # odg_people: how long one tall sighting counts
+    ("memory.tall_renew", "bool", ""),  # a tall cell seen again as an obstacle stays tall
     ("memory.movers.link_m", "float > 0", "m"),  # odg/mapping/mover_tracking.py
     ("memory.movers.min_points", "int >= 1", ""),
     ("memory.movers.gate_m", "float > 0", "m"),

@@ -80,6 +80,19 @@ def test_the_memory_reports_a_tall_obstacle_that_left_the_view():
     assert (gap <= 1.5 * RES).all()
 
 
+@pytest.mark.parametrize("tall_renew", [False, True])
+def test_tall_renew_keeps_a_person_tall_while_seen_standing_from_close(tall_renew):
+    """Seen tall once (from afar), then 11 s in view as an obstacle but no longer tall (too close
+    for the camera to see 0.9 m up), then out of view: hidden only with ``tall_renew``."""
+    mem = ObstacleMemory(memory_s=10.0, size_m=12.0, margin=0.0, hidden=True, hidden_s=10.0, tall_renew=tall_renew)
+    mem.reset((0.0, 0.0, 0.0))
+    mem.update(_frame(PERSON, True), (0.0, 0.0, 0.0), 0.0, R)
+    for k in range(1, 45):
+        mem.update(_frame(PERSON, False), (0.0, 0.0, 0.0), 0.25 * k, R)
+    hidden = mem.update(_frame([], False), (0.0, 0.0, -math.radians(60)), 11.25, R).hidden_xy
+    assert (len(hidden) >= 3) is tall_renew
+
+
 def test_a_low_obstacle_or_one_on_the_overhead_map_is_not_hidden():
     assert len(_hidden_after_turning(tall=False)) == 0  # a box: remembered, but no person
     overhead = OccupancyGrid(np.full((120, 120), FREE, np.int8), (-3.0, -3.0), RES)

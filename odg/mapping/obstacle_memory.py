@@ -32,7 +32,11 @@ seconds:
   :meth:`odg.control.execution.Execution.cautious` slows the robot near such cells, so the
   crossing misses it and the person walks into view. Such a person has crossed within a few
   seconds of leaving the view, so ``hidden_s`` bounds how long one sighting keeps the robot
-  cautious.
+  cautious. The onboard camera sees tall_m up only from ~2 m on, so a person first seen tall
+  from afar, then seen standing from closer, would lose the tall mark ``hidden_s`` after the far
+  sighting; with ``tall_renew`` a cell still seen tall (within ``hidden_s``, no floor since) that
+  this frame observes as an obstacle is tall again from now: the mark then lasts ``hidden_s``
+  past the last sighting of the obstacle, at any range.
 
 The memory grid is a fixed square of ``size_m`` centred at the start pose (observations beyond
 it are dropped), at the BEV's resolution. Numpy, and OpenCV for the one dilation of M.
@@ -54,7 +58,7 @@ from odg.mapping.mover_tracking import MoverTracker, Track
 class ObstacleMemory:
     def __init__(self, memory_s: float = 10.0, size_m: float = 30.0, margin: float = 0.05,
                  static_map: bool = False, movers: Mapping | MoverTracker | None = None,
-                 hidden: bool = False, hidden_s: float | None = None) -> None:
+                 hidden: bool = False, hidden_s: float | None = None, tall_renew: bool = False) -> None:
         if not memory_s > 0 or not size_m > 0:
             raise ValueError(f"memory_s and size_m must be > 0, got {memory_s}, {size_m}")
         self.memory_s, self.size_m, self.margin = float(memory_s), float(size_m), float(margin)
@@ -62,6 +66,7 @@ class ObstacleMemory:
         if hidden_s is not None and not hidden_s > 0:
             raise ValueError(f"memory.hidden_s must be > 0 (or null), got {hidden_s}")
         self.hidden_s = self.memory_s if hidden_s is None else float(hidden_s)
+        self.tall_renew = bool(tall_renew)
         if movers is not None and not isinstance(movers, MoverTracker):
             movers = MoverTracker(**dict(movers))
         self.movers: MoverTracker | None = movers
@@ -109,6 +114,10 @@ class ObstacleMemory:
         if self.movers is not None:
             self._track(row[m], col[m], t_s)
         self._obst_t[row[m], col[m]] = t_s
+        if self.hidden and self.tall_renew and bev.tall_xy is not None:
+            rr, cc = row[m], col[m]  # this frame's obstacle cells
+            still = (self._tall_t[rr, cc] >= t_s - self.hidden_s) & (self._tall_t[rr, cc] > self._free_t[rr, cc])
+            self._tall_t[rr[still], cc[still]] = t_s
         if self.hidden and bev.tall_xy is not None and len(bev.tall_xy):
             tr, tc, tok = self._index(bev.tall_xy[:, 0], bev.tall_xy[:, 1], pose)
             self._tall_t[tr[tok], tc[tok]] = t_s
