@@ -16,8 +16,21 @@
 #   (+sweep=procgen_val_people_look, tall at any range:)
 #   look_around false, tall 1.0 / 0.9                          MCR 0.54 / 0.62  SR 1.00 / 1.00
 #   look_around true,  tall 1.0                                MCR 0.21  SR 0.96  static 1.00/0.00
-#   look_around true,  tall 0.9                                MCR 0.17  SR 0.92  static 1.00/0.03  <- shipped
-# odg_safe keeps its own row.
+#   look_around true,  tall 0.9                                MCR 0.17  SR 0.92  static 1.00/0.03  <- kept
+# Then two mechanisms behind odg_people's randobs time-outs (docs/safety.md: in all 12 static
+# failures the replanned route led back into the passage the BEV refused, a second stall within
+# 0.5 m of the first; in 11 the tracker saw movers with no person in the scene, from the edge
+# cells of post-map boxes that flicker between floor and obstacle), chosen on val:
+#   memory.movers.quiet_s (+sweep=procgen_val_people_quiet; corner val offices,
+#   +sweep=procgen_val_corner_people with look_around=true): 1.0 and 2.0 s tie everywhere
+#   (people MCR 0.12, SR 1.00; static 1.00/0.00; phantom-mover steps 1.1 % -> 0 %): 1.0 kept
+#   replanner.repeat_block_m 0.5 on the corner val offices (20): SR 0.85 -> 0.95, CR 0.05 both;
+#   on the people val offices with 3 crossings per route (+sweep=procgen_val_people_seeds, 72):
+#   people SR 1.00, MCR 0.10                                                            <- shipped
+#   + memory.tall_renew (a tall mark renewed while seen standing from close): MCR 0.11 (not kept)
+#   + execution.caution_m 3.0 (caution from farther): MCR 0.22, SR 0.99 (not kept)
+# odg_safe keeps its own row; the first odg_people (before quiet_s and repeat_block_m) is
+# docs/results/people_randobs/first/ and people_procgen/first/.
 defaults:
   - odg_safe
   - _self_
@@ -42,6 +55,10 @@ memory:
     horizon_step_s: 0.25
     min_radius: 0.15
     max_radius: 0.4
+    quiet_s: 1.0   # a dynamic cell held no obstacle this long before: no flickering box edge
+replanner:
+  repeat_block_m: 0.5   # a stall within 0.5 m of an earlier stall's start closes that passage (odg/planning/replan.py)
+  block_len_m: 1.0
 execution:
   yield_m: 1.0
   # slow to caution_v while >= caution_min_cells remembered obstacle cells off the overhead map,
