@@ -162,6 +162,11 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     *(Tables(f"procgen_val_people/{v}", ("--ci",)) for v in (
         "methods", "caution0.1_tall1.0_grid", "caution0.2_tall1.0_grid", "caution0.1_all", "caution0.2_all",
         "nolook_tall1.0", "nolook_tall0.9", "look_tall1.0", "look_tall0.9", "shipped")),
+    *(Tables(f"procgen_val_corner/{v}", ("--ci",)) for v in (
+        "people_look", "people_nolook", "people_quiet1.0_blockoff", "people_quiet1.0_block0.5",
+        "people_quiet2.0_blockoff", "people_quiet2.0_block0.5")),
+    *(Tables(f"procgen_val_people/{v}", ("--ci",)) for v in (
+        "quiet1.0", "quiet2.0", "seeds_shipped", "seeds_tall_renew", "seeds_caution3")),
     Tables("people_randobs", ("--ci", "--reference", "odg_people")),
     Tables("people_procgen", ("--ci", "--reference", "odg_people")),
     Tables("randobs_mppi", ("--ci",)),

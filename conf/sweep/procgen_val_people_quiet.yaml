@@ -12,7 +12,8 @@ hydra:
   sweeper:
     params:
       method: odg_people
-      +memory.movers.quiet_s: 1.0,2.0
+      ++memory.movers.quiet_s: 1.0,2.0
+      ++replanner.repeat_block_m: "null"   # as these ran, before odg_people shipped it
       env: procgen_val_dynamic,procgen_val
       env.seed: range(0,10)
       path: 1,2,3
