@@ -166,7 +166,7 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
         "people_look", "people_nolook", "people_quiet1.0_blockoff", "people_quiet1.0_block0.5",
         "people_quiet2.0_blockoff", "people_quiet2.0_block0.5")),
     *(Tables(f"procgen_val_people/{v}", ("--ci",)) for v in (
-        "quiet1.0", "quiet2.0", "seeds_shipped", "seeds_tall_renew", "seeds_caution3")),
+        "quiet1.0", "quiet2.0", "seeds_shipped", "seeds_tall_renew", "seeds_caution3", "static_shipped")),
     Tables("people_randobs", ("--ci", "--reference", "odg_people")),
     Tables("people_procgen", ("--ci", "--reference", "odg_people")),
     Tables("randobs_mppi", ("--ci",)),
