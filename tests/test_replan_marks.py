@@ -175,3 +175,26 @@ def test_static_map_puts_the_overhead_obstacles_into_every_bev_and_floor_does_no
     centre = bev.lookup(np.array([[1.2, 0.0]]))[0]  # body (1.2, 0) = world (2.2, 2.0), the table's middle
     assert centre == (OBSTACLE if static_map else 0)
     assert bev.frame_layers()[0].sum() == _frame(pose, face_x=3.5).obstacle_raw.sum()  # the frame's own points only
+
+
+@pytest.mark.parametrize("skip_dynamic", [False, True])
+def test_skip_dynamic_leaves_what_walked_onto_seen_floor_unmarked(skip_dynamic):
+    """A face steps onto floor seen a moment before (a person walking in): the tracker's dynamic
+    cells, which ``skip_dynamic`` keeps out of M; a face first seen where no floor was is marked."""
+    grid = _grid()
+    seg = segment_path(np.array([[0.5, 2.0], [5.5, 2.0]]))
+    rp = OnboardReplanner(robot_radius=R, bev_margin=MARGIN, marks="seen", mark_radius_m=0.0,
+                          skip_dynamic=skip_dynamic)
+    rp.reset(grid, seg, (5.5, 2.0), lambda g, s, e, **k: plan_path(g, s, e, robot_radius=R, **k), segment_path)
+    mem = ObstacleMemory(memory_s=10.0, size_m=12.0, margin=MARGIN, movers={"quiet_s": 1.0})
+    pose = (1.0, 2.0, 0.0)
+    mem.reset(pose)
+    first = mem.update(_frame(pose, face_x=3.5), pose, 0.0, R)
+    assert len(first.dynamic_xy) == 0  # never floor there before
+    rp.mark(first, pose)
+    assert len(_marked_x(rp)) > 10
+    moved = mem.update(_frame(pose, face_x=2.5), pose, 0.25, R)
+    assert len(moved.dynamic_xy) > 10
+    rp.mark(moved, pose)
+    near = np.abs(_marked_x(rp) - 2.5) <= RES
+    assert bool(near.sum() > 10) is (not skip_dynamic)

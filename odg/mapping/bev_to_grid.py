@@ -47,10 +47,10 @@ def bev_obstacle_cells(
     off = (np.arange(n) + 0.5) / n
     bx = (ox + (c[:, None, None] + off[None, :, None]) * res).repeat(n, axis=2).ravel()
     by = (oy + (r[:, None, None] + off[None, None, :]) * res).repeat(n, axis=1).ravel()
-    return _cells_under(bx, by, pose, grid)
+    return cells_under(bx, by, pose, grid)
 
 
-def _cells_under(bx: np.ndarray, by: np.ndarray, pose, grid: OccupancyGrid) -> tuple[np.ndarray, np.ndarray]:
+def cells_under(bx: np.ndarray, by: np.ndarray, pose, grid: OccupancyGrid) -> tuple[np.ndarray, np.ndarray]:
     """Unique (rows, cols) of ``grid`` holding the body-frame points ``(bx, by)`` seen from
     ``pose = (x, y, yaw)``; points off ``grid`` are dropped."""
     x, y, yaw = (float(v) for v in np.asarray(pose, dtype=np.float64)[:3])
@@ -75,7 +75,7 @@ def _to_grid_cells(bev: BEVGrid, mask: np.ndarray, pose, grid: OccupancyGrid,
         bx, by = bx[near], by[near]
     if len(bx) == 0:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
-    return _cells_under(bx, by, pose, grid)
+    return cells_under(bx, by, pose, grid)
 
 
 def bev_seen_cells(bev: BEVGrid, pose, grid: OccupancyGrid, max_range_m: float | None = None):

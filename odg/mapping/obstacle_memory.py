@@ -70,7 +70,7 @@ class ObstacleMemory:
         if movers is not None and not isinstance(movers, MoverTracker):
             movers = MoverTracker(**dict(movers))
         self.movers: MoverTracker | None = movers
-        self.dynamic_xy = np.zeros((0, 2))
+        self.dynamic_xy = self._dynamic_all = np.zeros((0, 2))
         self._obst_t = self._free_t = None
         self._static: OccupancyGrid | None = None
         self._near: dict[str, np.ndarray] = {}  # M's masks dilated by _near_map, per kind
@@ -139,6 +139,7 @@ class ObstacleMemory:
         return BEVGrid(states=states, resolution=bev.resolution, origin_xy=bev.origin_xy, floor=floor,
                        obstacle_raw=obst, seen_floor=cur_floor, seen_obstacle=cur_obst,
                        movers_xy=None if self.movers is None else self._movers_body(pose, t_s),
+                       dynamic_xy=None if self.movers is None else _to_body(pose, self._dynamic_all),
                        hidden_xy=self._hidden_body(self._candidates(mem_obst, ok, r, c, ft, t_s, bev) & ~seen,
                                                    bx, by, pose) if self.hidden else None)
 
@@ -175,6 +176,7 @@ class ObstacleMemory:
         if self.movers.quiet_s is not None:
             dyn &= ot < t_s - self.movers.quiet_s
         xy = self._origin + (np.stack([cols[dyn], rows[dyn]], axis=-1) + 0.5) * self.resolution
+        self._dynamic_all = xy  # before the wall filter: what the replanner should not mark
         if self._static is not None and len(xy):  # the foot of a wall the map holds is not a person
             xy = xy[~self._near_map("occupied", xy)]
         self.dynamic_xy = xy

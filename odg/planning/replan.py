@@ -35,7 +35,11 @@ returns None, so the paper's loop follows its one plan. The interface is :class:
   sees what M does not). The current route's next ``block_len_m`` beyond ``clear_start_m`` is
   then closed in M for the rest of the episode (a one-cell-wide line, which the planner inflates
   by the robot radius), so the replan takes another way: a recovery that escalates only where
-  one failed, unlike closing every gap the robot sees (``marks="closing"``).
+  one failed, unlike closing every gap the robot sees (``marks="closing"``);
+* ``skip_dynamic`` (off by default; ``marks="seen"`` with a mover tracker): this frame's dynamic
+  cells (:attr:`BEVGrid.dynamic_xy`, where the floor was seen just before) are not marked. A
+  person walking through a gap leaves a trail of marks that the robot, looking elsewhere, never
+  clears, and the next replan then goes round the far side.
 """
 
 from __future__ import annotations
@@ -48,7 +52,7 @@ import numpy as np
 
 from odg.errors import OdgError, PlanningError
 from odg.mapping.bev import BEVGrid, inflation_kernel
-from odg.mapping.bev_to_grid import bev_obstacle_cells, bev_seen_cells
+from odg.mapping.bev_to_grid import bev_obstacle_cells, bev_seen_cells, cells_under
 from odg.mapping.grid import OCCUPIED, OccupancyGrid
 from odg.planning.segment import Segmentation
 from odg.planning.waypoints import ActiveWaypointTracker
@@ -145,6 +149,7 @@ class OnboardReplanner:
         marks: str = "closing",
         repeat_block_m: float | None = None,
         block_len_m: float = 1.0,
+        skip_dynamic: bool = False,
     ) -> None:
         for name, v in (("stall_s", stall_s), ("no_heading_s", no_heading_s)):
             if not v > 0:
@@ -173,6 +178,7 @@ class OnboardReplanner:
         self.marks = marks
         self.repeat_block_m = None if repeat_block_m is None else float(repeat_block_m)
         self.block_len_m = float(block_len_m)
+        self.skip_dynamic = bool(skip_dynamic)
         self.events: list[ReplanEvent] = []
         self._grid: OccupancyGrid | None = None
 
@@ -230,6 +236,12 @@ class OnboardReplanner:
         obstacle layer) of marks where this frame sees floor, except within one cell of this
         frame's own obstacle cells (the two rasters' half-cell jitter)."""
         (orow, ocol), (frow, fcol) = bev_seen_cells(bev, pose, self._grid, self.max_range_m)
+        if self.skip_dynamic and bev.dynamic_xy is not None and len(bev.dynamic_xy) and len(orow):
+            drow, dcol = cells_under(bev.dynamic_xy[:, 0], bev.dynamic_xy[:, 1], pose, self._grid)
+            dyn = np.zeros(self._marks.shape, dtype=bool)
+            dyn[drow, dcol] = True
+            keep = ~dyn[orow, ocol]
+            orow, ocol = orow[keep], ocol[keep]
         if len(frow):
             near = np.zeros(self._marks.shape, dtype=np.uint8)
             near[orow, ocol] = 1
