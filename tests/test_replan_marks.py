@@ -179,8 +179,8 @@ def test_static_map_puts_the_overhead_obstacles_into_every_bev_and_floor_does_no
 
 @pytest.mark.parametrize("skip_dynamic", [False, True])
 def test_skip_dynamic_leaves_what_walked_onto_seen_floor_unmarked(skip_dynamic):
-    """A face steps onto floor seen a moment before (a person walking in): the tracker's dynamic
-    cells, which ``skip_dynamic`` keeps out of M; a face first seen where no floor was is marked."""
+    """A face steps onto floor seen before (a person walking in): cells that appeared on seen
+    floor, which ``skip_dynamic`` keeps out of M; a face first seen where no floor was is marked."""
     grid = _grid()
     seg = segment_path(np.array([[0.5, 2.0], [5.5, 2.0]]))
     rp = OnboardReplanner(robot_radius=R, bev_margin=MARGIN, marks="seen", mark_radius_m=0.0,
@@ -190,11 +190,11 @@ def test_skip_dynamic_leaves_what_walked_onto_seen_floor_unmarked(skip_dynamic):
     pose = (1.0, 2.0, 0.0)
     mem.reset(pose)
     first = mem.update(_frame(pose, face_x=3.5), pose, 0.0, R)
-    assert len(first.dynamic_xy) == 0  # never floor there before
+    assert len(first.appeared_xy) == 0  # never floor there before
     rp.mark(first, pose)
     assert len(_marked_x(rp)) > 10
     moved = mem.update(_frame(pose, face_x=2.5), pose, 0.25, R)
-    assert len(moved.dynamic_xy) > 10
+    assert len(moved.appeared_xy) > 10
     rp.mark(moved, pose)
     near = np.abs(_marked_x(rp) - 2.5) <= RES
     assert bool(near.sum() > 10) is (not skip_dynamic)

@@ -47,9 +47,9 @@ class BEVGrid:
     # body-frame centres (K, 2) of the 5 cm cells, at any range of the depth gate, holding a point
     # at tall_m or higher (None: not asked for)
     tall_xy: np.ndarray | None = None
-    # body-frame centres (K, 2) of this frame's dynamic obstacle cells: floor there just before
-    # (odg.mapping.obstacle_memory with a tracker; None: no tracking)
-    dynamic_xy: np.ndarray | None = None
+    # body-frame centres (K, 2) of this frame's obstacle cells that appeared where the floor was
+    # seen within the memory (odg.mapping.obstacle_memory with a tracker; None: no tracking)
+    appeared_xy: np.ndarray | None = None
 
     def frame_layers(self) -> tuple[np.ndarray | None, np.ndarray | None]:
         """(obstacle points, observed floor) of this frame alone, before inflation and memory."""

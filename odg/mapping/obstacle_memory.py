@@ -70,7 +70,7 @@ class ObstacleMemory:
         if movers is not None and not isinstance(movers, MoverTracker):
             movers = MoverTracker(**dict(movers))
         self.movers: MoverTracker | None = movers
-        self.dynamic_xy = self._dynamic_all = np.zeros((0, 2))
+        self.dynamic_xy = self._appeared = np.zeros((0, 2))
         self._obst_t = self._free_t = None
         self._static: OccupancyGrid | None = None
         self._near: dict[str, np.ndarray] = {}  # M's masks dilated by _near_map, per kind
@@ -139,7 +139,7 @@ class ObstacleMemory:
         return BEVGrid(states=states, resolution=bev.resolution, origin_xy=bev.origin_xy, floor=floor,
                        obstacle_raw=obst, seen_floor=cur_floor, seen_obstacle=cur_obst,
                        movers_xy=None if self.movers is None else self._movers_body(pose, t_s),
-                       dynamic_xy=None if self.movers is None else _to_body(pose, self._dynamic_all),
+                       appeared_xy=None if self.movers is None else _to_body(pose, self._appeared),
                        hidden_xy=self._hidden_body(self._candidates(mem_obst, ok, r, c, ft, t_s, bev) & ~seen,
                                                    bx, by, pose) if self.hidden else None)
 
@@ -172,11 +172,13 @@ class ObstacleMemory:
         after the cell last held an obstacle; with ``quiet_s``, no obstacle there in the ``quiet_s``
         before either: not an edge that flickers) -> the tracker."""
         ft, ot = self._free_t[rows, cols], self._obst_t[rows, cols]
-        dyn = (ft >= t_s - self.movers.floor_window_s) & (ft > ot)
-        if self.movers.quiet_s is not None:
-            dyn &= ot < t_s - self.movers.quiet_s
+        quiet = ft > ot if self.movers.quiet_s is None else (ft > ot) & (ot < t_s - self.movers.quiet_s)
+        dyn = quiet & (ft >= t_s - self.movers.floor_window_s)
+        # appeared on floor seen within the memory: in a static scene nothing does, so the
+        # replanner (skip_dynamic) leaves these out of M
+        app = quiet & (ft >= t_s - self.memory_s)
+        self._appeared = self._origin + (np.stack([cols[app], rows[app]], axis=-1) + 0.5) * self.resolution
         xy = self._origin + (np.stack([cols[dyn], rows[dyn]], axis=-1) + 0.5) * self.resolution
-        self._dynamic_all = xy  # before the wall filter: what the replanner should not mark
         if self._static is not None and len(xy):  # the foot of a wall the map holds is not a person
             xy = xy[~self._near_map("occupied", xy)]
         self.dynamic_xy = xy

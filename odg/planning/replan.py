@@ -36,10 +36,11 @@ returns None, so the paper's loop follows its one plan. The interface is :class:
   then closed in M for the rest of the episode (a one-cell-wide line, which the planner inflates
   by the robot radius), so the replan takes another way: a recovery that escalates only where
   one failed, unlike closing every gap the robot sees (``marks="closing"``);
-* ``skip_dynamic`` (off by default; ``marks="seen"`` with a mover tracker): this frame's dynamic
-  cells (:attr:`BEVGrid.dynamic_xy`, where the floor was seen just before) are not marked. A
-  person walking through a gap leaves a trail of marks that the robot, looking elsewhere, never
-  clears, and the next replan then goes round the far side.
+* ``skip_dynamic`` (off by default; ``marks="seen"`` with a mover tracker): this frame's obstacle
+  cells that appeared where the memory saw floor (:attr:`BEVGrid.appeared_xy`) are not marked:
+  in a static scene nothing appears on seen floor. A person walking through a gap otherwise
+  leaves a trail of marks that the robot, looking elsewhere, never clears, and the next replan
+  goes round the far side.
 """
 
 from __future__ import annotations
@@ -236,8 +237,8 @@ class OnboardReplanner:
         obstacle layer) of marks where this frame sees floor, except within one cell of this
         frame's own obstacle cells (the two rasters' half-cell jitter)."""
         (orow, ocol), (frow, fcol) = bev_seen_cells(bev, pose, self._grid, self.max_range_m)
-        if self.skip_dynamic and bev.dynamic_xy is not None and len(bev.dynamic_xy) and len(orow):
-            drow, dcol = cells_under(bev.dynamic_xy[:, 0], bev.dynamic_xy[:, 1], pose, self._grid)
+        if self.skip_dynamic and bev.appeared_xy is not None and len(bev.appeared_xy) and len(orow):
+            drow, dcol = cells_under(bev.appeared_xy[:, 0], bev.appeared_xy[:, 1], pose, self._grid)
             dyn = np.zeros(self._marks.shape, dtype=bool)
             dyn[drow, dcol] = True
             keep = ~dyn[orow, ocol]
