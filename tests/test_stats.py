@@ -296,6 +296,12 @@ def test_methods_differing_in_every_method_group_still_pair():
     assert condition_of({"config": a2}) == condition_of({"config": b2})
     b3 = dict(b2, mapper={"overhead": {"resolution": 0.1}, "bev": {"extent": [3.0, 3.0, 3.0]}})
     assert condition_of({"config": b3}) != condition_of({"config": a2})
+    # one checkpoint run from two clones pairs; another checkpoint does not
+    a4 = dict(a, policy={"checkpoint": "/work/clone_a/odg/assets/nomad_sim_v10.pth"})
+    b4 = dict(b, policy={"checkpoint": "/home/u/odg/odg/assets/nomad_sim_v10.pth"})
+    assert condition_of({"config": a4}) == condition_of({"config": b4})
+    c4 = dict(b, policy={"checkpoint": "/home/u/odg/odg/assets/nomad_sim_v1.pth"})
+    assert condition_of({"config": c4}) != condition_of({"config": a4})
 
 
 def test_paired_tables_against_another_reference():

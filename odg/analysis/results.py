@@ -84,12 +84,17 @@ def condition_of(record: dict) -> str:
     """Hash of an episode's config without the method-defining keys (:data:`_METHOD_KEYS`): two
     methods' episodes pair iff their conditions match (env, path, seed, episode rules, odometry
     noise, policy, ... are all in it, so episodes of two checkpoints never pair in one table).
-    The onboard BEV (``mapper.bev``) counts as the method's; the overhead mapping does not."""
+    The onboard BEV (``mapper.bev``) counts as the method's; the overhead mapping does not. The
+    checkpoint counts by its file name: its absolute path names the clone a sweep ran in (the
+    records do not hold the weights' digest that :func:`odg.config.config_hash` uses)."""
     import hashlib
     import json
 
     cfg = record.get("config") if isinstance(record.get("config"), dict) else {}
     node = _without(cfg, _METHOD_KEYS)
+    pol = node.get("policy")
+    if isinstance(pol, dict) and isinstance(pol.get("checkpoint"), str):
+        node["policy"] = {**pol, "checkpoint": Path(pol["checkpoint"]).name}
     return hashlib.sha256(json.dumps(node, sort_keys=True, default=str).encode()).hexdigest()[:12]
 
 
