@@ -13,7 +13,7 @@ so that the machine's load hits both alike; ``episode.time_budget_s=--budget`` k
 the simulator's render and physics are not in it); per (method, scene) the median over rounds, and
 the ratio course / randobs per round, then its median. The simulator's stages (``render``,
 ``physics``) are printed beside it. Last line, for scripts:
-``scene ratio_max=<x>`` (the largest median ratio over methods and worlds).
+``scene ratio_max=<x>`` (the largest median ratio over methods and worlds; n/a without a course).
 
 ``--scenes`` names the non-BARN scenes as ``env:path`` (the first is the base of the course ratio;
 default ``randobs:1``), e.g. ``randobs_dynamic:2`` for a person and post-map obstacles; ``--worlds ""``
@@ -117,8 +117,9 @@ def main(argv: list[str] | None = None) -> int:
                                           for a, b in zip(stages[(m, s)], stages[(args.reference, s)]))
                 figures["methods"][m][s][f"ratio_to_{args.reference}"] = ratio
                 print(f"{m:13s} {s:18s} {ratio:6.2f}")
-    print(f"scene ratio_max={ratio_max:.2f}")
-    figures["ratio_max"] = ratio_max
+    courses = any(s.startswith("barn_") for s in scenes)
+    print(f"scene ratio_max={ratio_max:.2f}" if courses else "scene ratio_max=n/a (no course)")
+    figures["ratio_max"] = ratio_max if courses else None
     write_results(args.json, __file__, figures, args=args, argv=argv)
     return 0
 

@@ -85,7 +85,12 @@ def weights_digest(path: str | Path) -> str | None:
 
 
 def _result_node(cfg: DictConfig) -> dict:
-    node = OmegaConf.to_container(cfg, resolve=True)
+    return drop_neutral(OmegaConf.to_container(cfg, resolve=True))
+
+
+def drop_neutral(node: dict) -> dict:
+    """A resolved config ``node`` without :data:`NON_RESULT_KEYS` and without the groups added
+    after records existed while they sit at their neutral default (in place; returned)."""
     for k in NON_RESULT_KEYS:
         node.pop(k, None)
     for k, target in _NEUTRAL_DEFAULTS.items():

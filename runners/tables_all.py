@@ -169,6 +169,8 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
         "quiet1.0", "quiet2.0", "seeds_shipped", "seeds_tall_renew", "seeds_caution3", "static_shipped")),
     Tables("people_randobs", ("--ci", "--reference", "odg_people")),
     Tables("people_procgen", ("--ci", "--reference", "odg_people")),
+    Tables("randobs_fixed_people", ("--ci", "--reference", "odg_people"), also=("randobs_fixed_mppi",)),
+    Tables("randobs_reseed_people", ("--ci", "--reference", "odg_people"), also=("randobs_reseed", "randobs_reseed_mppi")),
     Tables("people_randobs/first", ("--ci", "--reference", "odg_people")),
     Tables("people_procgen/first", ("--ci", "--reference", "odg_people")),
     Tables("randobs_mppi", ("--ci",)),

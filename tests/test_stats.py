@@ -302,6 +302,11 @@ def test_methods_differing_in_every_method_group_still_pair():
     assert condition_of({"config": a4}) == condition_of({"config": b4})
     c4 = dict(b, policy={"checkpoint": "/home/u/odg/odg/assets/nomad_sim_v1.pth"})
     assert condition_of({"config": c4}) != condition_of({"config": a4})
+    # a group added after the records, at its neutral default, is no condition; off it, it is
+    a5 = dict(a, sensors={"_target_": "odg.sensors.Sensors"})
+    assert condition_of({"config": a5}) == condition_of({"config": a})
+    b5 = dict(a, sensors={"_target_": "odg.sensors.Sensors", "depth_noise": 0.01})
+    assert condition_of({"config": b5}) != condition_of({"config": a})
 
 
 def test_paired_tables_against_another_reference():

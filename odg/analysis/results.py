@@ -17,7 +17,7 @@ from pathlib import Path
 import pandas as pd
 
 from odg.analysis.archive import collect_records  # lives there; also importable from here
-from odg.config import NON_RESULT_KEYS
+from odg.config import NON_RESULT_KEYS, drop_neutral
 from odg.labels import ordered_envs, ordered_methods
 
 COLUMNS: tuple[str, ...] = (
@@ -91,7 +91,7 @@ def condition_of(record: dict) -> str:
     import json
 
     cfg = record.get("config") if isinstance(record.get("config"), dict) else {}
-    node = _without(cfg, _METHOD_KEYS)
+    node = drop_neutral(_without(cfg, _METHOD_KEYS))  # a group added later, at its default, is no condition
     pol = node.get("policy")
     if isinstance(pol, dict) and isinstance(pol.get("checkpoint"), str):
         node["policy"] = {**pol, "checkpoint": Path(pol["checkpoint"]).name}
