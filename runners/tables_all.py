@@ -164,7 +164,8 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
         "nolook_tall1.0", "nolook_tall0.9", "look_tall1.0", "look_tall0.9", "shipped")),
     *(Tables(f"procgen_val_corner/{v}", ("--ci",)) for v in (
         "people_look", "people_nolook", "people_quiet1.0_blockoff", "people_quiet1.0_block0.5",
-        "people_quiet2.0_blockoff", "people_quiet2.0_block0.5", "people_skipdyn")),
+        "people_quiet2.0_blockoff", "people_quiet2.0_block0.5", "people_skipdyn",
+        "people_dynamic_skipdyn_off", "people_dynamic_skipdyn_on")),
     *(Tables(f"procgen_val_people/{v}", ("--ci",)) for v in (
         "quiet1.0", "quiet2.0", "seeds_shipped", "seeds_tall_renew", "seeds_caution3", "static_shipped", "seeds_skipdyn", "static_skipdyn")),
     Tables("people_randobs", ("--ci", "--reference", "odg_people")),
