@@ -91,7 +91,7 @@ class ObstacleMemory:
         self._free_t = np.full((n, n), -np.inf, dtype=np.float64)
         if self.movers is not None:
             self.movers.reset()
-        self.dynamic_xy = np.zeros((0, 2))
+        self.dynamic_xy = self._appeared = np.zeros((0, 2))
 
     def _index(self, bx: np.ndarray, by: np.ndarray, pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         wx, wy = _to_world(pose, bx, by)
@@ -177,12 +177,16 @@ class ObstacleMemory:
         # appeared on floor seen within the memory: in a static scene nothing does, so the
         # replanner (skip_dynamic) leaves these out of M
         app = quiet & (ft >= t_s - self.memory_s)
-        self._appeared = self._origin + (np.stack([cols[app], rows[app]], axis=-1) + 0.5) * self.resolution
-        xy = self._origin + (np.stack([cols[dyn], rows[dyn]], axis=-1) + 0.5) * self.resolution
+        self._appeared = self._centres(rows[app], cols[app])
+        xy = self._centres(rows[dyn], cols[dyn])
         if self._static is not None and len(xy):  # the foot of a wall the map holds is not a person
             xy = xy[~self._near_map("occupied", xy)]
         self.dynamic_xy = xy
         self.movers.update(self.dynamic_xy, t_s)
+
+    def _centres(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+        """World centres (K, 2) of memory cells."""
+        return self._origin + (np.stack([cols, rows], axis=-1) + 0.5) * self.resolution
 
     def _near_map(self, kind: str, xy: np.ndarray, cells: int = 2) -> np.ndarray:
         """Whether each world point lies within ``cells`` cells of M's ``kind`` cells:

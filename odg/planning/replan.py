@@ -239,9 +239,8 @@ class OnboardReplanner:
         (orow, ocol), (frow, fcol) = bev_seen_cells(bev, pose, self._grid, self.max_range_m)
         if self.skip_dynamic and bev.appeared_xy is not None and len(bev.appeared_xy) and len(orow):
             drow, dcol = cells_under(bev.appeared_xy[:, 0], bev.appeared_xy[:, 1], pose, self._grid)
-            dyn = np.zeros(self._marks.shape, dtype=bool)
-            dyn[drow, dcol] = True
-            keep = ~dyn[orow, ocol]
+            cols = self._marks.shape[1]
+            keep = ~np.isin(orow * cols + ocol, drow * cols + dcol)
             orow, ocol = orow[keep], ocol[keep]
         if len(frow):
             near = np.zeros(self._marks.shape, dtype=np.uint8)
@@ -296,7 +295,7 @@ class OnboardReplanner:
         """Close the current route from ``clear_start_m`` to ``clear_start_m + block_len_m`` past
         the robot's progress along it: its points every half cell, each cell and its 8 neighbours."""
         tr = self._tracker
-        arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(tr.points, axis=0).T))])
+        arc = tr.arc_m
         lo = tr.progress_m + self.clear_start_m
         s = np.arange(lo, min(lo + self.block_len_m, arc[-1]), self._grid.resolution / 2)
         if not len(s):

@@ -62,6 +62,11 @@ class ActiveWaypointTracker:
         self.active = 1  # index into breakpoints of the active waypoint
 
     @property
+    def arc_m(self) -> np.ndarray:
+        """Arc length (m) along the path at each of its points (0 at the first)."""
+        return self._arc
+
+    @property
     def active_xy(self) -> np.ndarray:
         return self.points[self.breakpoints[self.active]]
 
