@@ -131,6 +131,7 @@ RULES: list[tuple[str, str, str]] = [
     ("replanner.repeat_block_m", "float > 0 | null", "m"),  # close a passage where a stall repeats
     ("replanner.block_len_m", "float > 0", "m"),
     ("replanner.skip_dynamic", "bool", ""),  # do not mark into M what appeared on floor seen before
+    ("replanner.skip_tall", "bool", ""),  # do not mark into M where an obstacle was seen tall (a person)
     # ---------------------------------------------------------------- local planner (conf/local_planner)
     ("local_planner.max_v", "float > 0", "m/s"),  # ${robot.max_v}
     ("local_planner.max_w", "float > 0", "rad/s"),  # ${robot.max_w}

@@ -198,3 +198,28 @@ def test_skip_dynamic_leaves_what_walked_onto_seen_floor_unmarked(skip_dynamic):
     rp.mark(moved, pose)
     near = np.abs(_marked_x(rp) - 2.5) <= RES
     assert bool(near.sum() > 10) is (not skip_dynamic)
+
+
+@pytest.mark.parametrize("skip_tall", [False, True])
+def test_skip_tall_leaves_a_person_seen_standing_out_of_M(skip_tall):
+    """A face whose points reach tall_m (a person standing, BEVGrid.tall_xy): with ``skip_tall``
+    its cells are not marked, and a mark made before it showed tall (seen from close) is cleared;
+    a low face (a box) is marked either way."""
+    grid = _grid()
+    seg = segment_path(np.array([[0.5, 2.0], [5.5, 2.0]]))
+    rp = OnboardReplanner(robot_radius=R, bev_margin=MARGIN, marks="seen", mark_radius_m=0.0,
+                          skip_tall=skip_tall)
+    rp.reset(grid, seg, (5.5, 2.0), lambda g, s, e, **k: plan_path(g, s, e, robot_radius=R, **k), segment_path)
+    pose = (1.0, 2.0, 0.0)
+    person = _frame(pose, face_x=3.5, y_span=(1.0, 1.5))
+    rp.mark(person, pose)  # first seen without its top (no tall points): marked
+    assert (np.abs(_marked_x(rp) - 3.5) <= RES).sum() > 5
+    tall = np.stack(person.cell_centres(), axis=-1)[person.obstacle_raw]
+    both = _frame(pose, face_x=3.5)  # the person (y 1.0-1.5) and a box beside it (y 1.5-3.0)
+    rp.mark(BEVGrid(both.states, RES, both.origin_xy, floor=both.floor, obstacle_raw=both.obstacle_raw,
+                    tall_xy=tall), pose)
+    xy = rp.onboard_obstacles_xy()
+    on_face = np.abs(xy[:, 0] - 3.5) <= RES
+    person_marks = (on_face & (xy[:, 1] < 1.45)).sum()
+    assert bool(person_marks == 0) is skip_tall
+    assert (on_face & (xy[:, 1] > 1.65)).sum() > 10  # the box stays in M

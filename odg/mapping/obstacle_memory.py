@@ -140,6 +140,7 @@ class ObstacleMemory:
                        obstacle_raw=obst, seen_floor=cur_floor, seen_obstacle=cur_obst,
                        movers_xy=None if self.movers is None else self._movers_body(pose, t_s),
                        appeared_xy=None if self.movers is None else _to_body(pose, self._appeared),
+                       tall_xy=bev.tall_xy,
                        hidden_xy=self._hidden_body(self._candidates(mem_obst, ok, r, c, ft, t_s, bev) & ~seen,
                                                    bx, by, pose) if self.hidden else None)
 

@@ -41,6 +41,13 @@ returns None, so the paper's loop follows its one plan. The interface is :class:
   in a static scene nothing appears on seen floor. A person walking through a gap otherwise
   leaves a trail of marks that the robot, looking elsewhere, never clears, and the next replan
   goes round the far side.
+* ``skip_tall`` (off by default; ``marks="seen"`` with ``mapper.bev.tall_m``): cells this frame
+  sees an obstacle point at ``tall_m`` or higher in (:attr:`BEVGrid.tall_xy`: a standing person;
+  the post-map boxes and bins are lower, walls and furniture are on M), and their 8 neighbours,
+  are never marked from then on, and marks there are cleared. A person seen standing who then
+  walks off out of view otherwise stays in M where they stood, and the next replan goes round
+  the far side; a person who stays is still in the BEV, so the selector and the yield keep off
+  them, and a second stall there closes the passage (``repeat_block_m``).
 """
 
 from __future__ import annotations
@@ -57,6 +64,8 @@ from odg.mapping.bev_to_grid import bev_obstacle_cells, bev_seen_cells, cells_un
 from odg.mapping.grid import OCCUPIED, OccupancyGrid
 from odg.planning.segment import Segmentation
 from odg.planning.waypoints import ActiveWaypointTracker
+
+_RING = np.mgrid[-1:2, -1:2].reshape(2, 1, 9)  # a cell and its 8 neighbours, as (row, col) offsets
 
 
 @dataclass(frozen=True)
@@ -151,6 +160,7 @@ class OnboardReplanner:
         repeat_block_m: float | None = None,
         block_len_m: float = 1.0,
         skip_dynamic: bool = False,
+        skip_tall: bool = False,
     ) -> None:
         for name, v in (("stall_s", stall_s), ("no_heading_s", no_heading_s)):
             if not v > 0:
@@ -180,6 +190,7 @@ class OnboardReplanner:
         self.repeat_block_m = None if repeat_block_m is None else float(repeat_block_m)
         self.block_len_m = float(block_len_m)
         self.skip_dynamic = bool(skip_dynamic)
+        self.skip_tall = bool(skip_tall)
         self.events: list[ReplanEvent] = []
         self._grid: OccupancyGrid | None = None
 
@@ -191,6 +202,7 @@ class OnboardReplanner:
         self._planner, self._segmenter = planner, segmenter
         self._marks = np.zeros(grid.shape, dtype=bool)
         self._blocked = np.zeros(grid.shape, dtype=bool)
+        self._tall = np.zeros(grid.shape, dtype=bool)  # skip_tall: cells ever seen tall, and their neighbours
         self.events = []
         self._last_attempt: float | None = None
         self._follow(segmentation)
@@ -241,6 +253,14 @@ class OnboardReplanner:
             drow, dcol = cells_under(bev.appeared_xy[:, 0], bev.appeared_xy[:, 1], pose, self._grid)
             cols = self._marks.shape[1]
             keep = ~np.isin(orow * cols + ocol, drow * cols + dcol)
+            orow, ocol = orow[keep], ocol[keep]
+        if self.skip_tall and bev.tall_xy is not None and len(bev.tall_xy):
+            trow, tcol = cells_under(bev.tall_xy[:, 0], bev.tall_xy[:, 1], pose, self._grid)
+            self._tall[np.clip(trow[:, None] + _RING[0], 0, self._tall.shape[0] - 1),
+                       np.clip(tcol[:, None] + _RING[1], 0, self._tall.shape[1] - 1)] = True
+            self._marks &= ~self._tall
+        if self.skip_tall and len(orow):
+            keep = ~self._tall[orow, ocol]
             orow, ocol = orow[keep], ocol[keep]
         if len(frow):
             near = np.zeros(self._marks.shape, dtype=np.uint8)
