@@ -43,7 +43,8 @@ returns None, so the paper's loop follows its one plan. The interface is :class:
   goes round the far side.
 * ``skip_tall`` (off by default; ``marks="seen"`` with ``mapper.bev.tall_m``): cells this frame
   sees an obstacle point at ``tall_m`` or higher in (:attr:`BEVGrid.tall_xy`: a standing person;
-  the post-map boxes and bins are lower, walls and furniture are on M), and their 8 neighbours,
+  the post-map boxes and bins are lower), off M's walls and furniture (two cells from any cell
+  that is not FREE), and their 8 neighbours,
   are never marked from then on, and marks there are cleared. A person seen standing who then
   walks off out of view otherwise stays in M where they stood, and the next replan goes round
   the far side; a person who stays is still in the BEV, so the selector and the yield keep off
@@ -61,7 +62,7 @@ import numpy as np
 from odg.errors import OdgError, PlanningError
 from odg.mapping.bev import BEVGrid, inflation_kernel
 from odg.mapping.bev_to_grid import bev_obstacle_cells, bev_seen_cells, cells_under
-from odg.mapping.grid import OCCUPIED, OccupancyGrid
+from odg.mapping.grid import FREE, OCCUPIED, OccupancyGrid
 from odg.planning.segment import Segmentation
 from odg.planning.waypoints import ActiveWaypointTracker
 
@@ -203,6 +204,7 @@ class OnboardReplanner:
         self._marks = np.zeros(grid.shape, dtype=bool)
         self._blocked = np.zeros(grid.shape, dtype=bool)
         self._tall = np.zeros(grid.shape, dtype=bool)  # skip_tall: cells ever seen tall, and their neighbours
+        self._near_structure: np.ndarray | None = None
         self.events = []
         self._last_attempt: float | None = None
         self._follow(segmentation)
@@ -256,6 +258,8 @@ class OnboardReplanner:
             orow, ocol = orow[keep], ocol[keep]
         if self.skip_tall and bev.tall_xy is not None and len(bev.tall_xy):
             trow, tcol = cells_under(bev.tall_xy[:, 0], bev.tall_xy[:, 1], pose, self._grid)
+            off = ~self._structure()[trow, tcol]  # walls and furniture are tall too, and M holds them
+            trow, tcol = trow[off], tcol[off]
             self._tall[np.clip(trow[:, None] + _RING[0], 0, self._tall.shape[0] - 1),
                        np.clip(tcol[:, None] + _RING[1], 0, self._tall.shape[1] - 1)] = True
             self._marks &= ~self._tall
@@ -270,6 +274,14 @@ class OnboardReplanner:
             self._marks[frow[~keep], fcol[~keep]] = False
         self._marks[orow, ocol] = True
         return len(orow)
+
+    def _structure(self) -> np.ndarray:
+        """M's cells that are not FREE (walls, which the overhead camera sees edge-on, and
+        furniture) and those within two cells of them, made once per episode."""
+        if self._near_structure is None:
+            solid = (self._grid.grid != FREE).astype(np.uint8)
+            self._near_structure = cv2.dilate(solid, np.ones((5, 5), np.uint8)).astype(bool)
+        return self._near_structure
 
     def updated_grid(self) -> OccupancyGrid:
         """M with the accumulated onboard cells (dilated by ``mark_radius_m``) OCCUPIED."""
