@@ -216,8 +216,12 @@ def test_skip_tall_leaves_a_person_seen_standing_out_of_M(skip_tall):
     assert (np.abs(_marked_x(rp) - 3.5) <= RES).sum() > 5
     tall = np.stack(person.cell_centres(), axis=-1)[person.obstacle_raw]
     both = _frame(pose, face_x=3.5)  # the person (y 1.0-1.5) and a box beside it (y 1.5-3.0)
-    rp.mark(BEVGrid(both.states, RES, both.origin_xy, floor=both.floor, obstacle_raw=both.obstacle_raw,
-                    tall_xy=tall), pose)
+    mem = ObstacleMemory(memory_s=10.0, size_m=12.0, margin=MARGIN)
+    mem.reset(pose)
+    seen = mem.update(BEVGrid(both.states, RES, both.origin_xy, floor=both.floor, obstacle_raw=both.obstacle_raw,
+                              tall_xy=tall), pose, 0.25, R)
+    assert np.array_equal(seen.tall_xy, tall)  # the memory passes the frame's tall points on
+    rp.mark(seen, pose)
     xy = rp.onboard_obstacles_xy()
     on_face = np.abs(xy[:, 0] - 3.5) <= RES
     person_marks = (on_face & (xy[:, 1] < 1.45)).sum()
