@@ -132,6 +132,7 @@ RULES: list[tuple[str, str, str]] = [
     ("replanner.block_len_m", "float > 0", "m"),
     ("replanner.skip_dynamic", "bool", ""),  # do not mark into M what appeared on floor seen before
     ("replanner.skip_tall", "bool", ""),  # do not mark into M where an obstacle was seen tall (a person)
+    ("replanner.skip_structure", "bool", ""),  # do not mark into M beside M's own walls and furniture
     # ---------------------------------------------------------------- local planner (conf/local_planner)
     ("local_planner.max_v", "float > 0", "m/s"),  # ${robot.max_v}
     ("local_planner.max_w", "float > 0", "rad/s"),  # ${robot.max_w}

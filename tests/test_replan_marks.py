@@ -13,7 +13,7 @@ import pytest
 from odg.errors import OdgError
 from odg.mapping.bev import OBSTACLE, BEVGrid, three_state
 from odg.mapping.bev_to_grid import bev_seen_cells
-from odg.mapping.grid import FREE, OccupancyGrid
+from odg.mapping.grid import FREE, OCCUPIED, OccupancyGrid
 from odg.mapping.obstacle_memory import ObstacleMemory
 from odg.planning.global_planner import plan_path
 from odg.planning.replan import OnboardReplanner
@@ -227,3 +227,23 @@ def test_skip_tall_leaves_a_person_seen_standing_out_of_M(skip_tall):
     person_marks = (on_face & (xy[:, 1] < 1.45)).sum()
     assert bool(person_marks == 0) is skip_tall
     assert (on_face & (xy[:, 1] > 1.65)).sum() > 10  # the box stays in M
+
+
+@pytest.mark.parametrize("skip_structure", [False, True])
+def test_skip_structure_leaves_M_s_own_walls_unmarked(skip_structure):
+    """A face seen where M already holds a wall: with ``skip_structure`` nothing within two cells
+    of the wall is marked (M has it); a face half a metre off the wall is marked either way."""
+    grid = _grid()
+    col = int(round(3.5 / RES))
+    grid.grid[int(round(1.0 / RES)):int(round(2.0 / RES)), col:col + 2] = OCCUPIED  # a wall at x = 3.5, y 1-2
+    seg = segment_path(np.array([[0.5, 2.0], [5.5, 2.0]]))
+    rp = OnboardReplanner(robot_radius=R, bev_margin=MARGIN, marks="seen", mark_radius_m=0.0,
+                          skip_structure=skip_structure)
+    rp.reset(grid, seg, (5.5, 2.0), lambda g, s, e, **k: plan_path(g, s, e, robot_radius=R, **k), segment_path)
+    pose = (1.0, 2.0, 0.0)
+    rp.mark(_frame(pose, face_x=3.45, y_span=(1.0, 1.95)), pose)  # the wall's face, half a cell off
+    rp.mark(_frame(pose, face_x=3.0, y_span=(2.5, 3.0)), pose)  # a box off the wall
+    xy = rp.onboard_obstacles_xy()
+    by_wall = (np.abs(xy[:, 0] - 3.45) <= 2 * RES) & (xy[:, 1] < 1.9)
+    assert bool(by_wall.sum() == 0) is skip_structure
+    assert ((np.abs(xy[:, 0] - 3.0) <= RES) & (xy[:, 1] > 2.5)).sum() > 5

@@ -49,6 +49,10 @@ returns None, so the paper's loop follows its one plan. The interface is :class:
   walks off out of view otherwise stays in M where they stood, and the next replan goes round
   the far side; a person who stays is still in the BEV, so the selector and the yield keep off
   them, and a second stall there closes the passage (``repeat_block_m``).
+* ``skip_structure`` (off by default; ``marks="seen"``): cells within two cells of M's walls and
+  furniture (any cell not FREE) are not marked. M already holds those obstacles; a mark beside
+  them, a cell off by the two rasters' half-cell jitter and dilated by ``mark_radius_m``, only
+  narrows the passage beside them, which the planner's inflation then closes.
 """
 
 from __future__ import annotations
@@ -162,6 +166,7 @@ class OnboardReplanner:
         block_len_m: float = 1.0,
         skip_dynamic: bool = False,
         skip_tall: bool = False,
+        skip_structure: bool = False,
     ) -> None:
         for name, v in (("stall_s", stall_s), ("no_heading_s", no_heading_s)):
             if not v > 0:
@@ -192,6 +197,7 @@ class OnboardReplanner:
         self.block_len_m = float(block_len_m)
         self.skip_dynamic = bool(skip_dynamic)
         self.skip_tall = bool(skip_tall)
+        self.skip_structure = bool(skip_structure)
         self.events: list[ReplanEvent] = []
         self._grid: OccupancyGrid | None = None
 
@@ -265,6 +271,9 @@ class OnboardReplanner:
             self._marks &= ~self._tall
         if self.skip_tall and len(orow):
             keep = ~self._tall[orow, ocol]
+            orow, ocol = orow[keep], ocol[keep]
+        if self.skip_structure and len(orow):
+            keep = ~self._structure()[orow, ocol]
             orow, ocol = orow[keep], ocol[keep]
         if len(frow):
             near = np.zeros(self._marks.shape, dtype=np.uint8)
