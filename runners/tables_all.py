@@ -151,6 +151,8 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     *(Tables(f"barn/{v}_jackal_box_seed{k}", ("--ci",)) for v in ("mapped", "unmapped") for k in (0, 1)),
     *(Tables(f"barn/{v}_jackal_box_seeds01", ("--ci",), records=f"barn/{v}_jackal_box_seed0/{ARCHIVE}",
              also=(f"barn/{v}_jackal_box_seed1",)) for v in ("mapped", "unmapped")),
+    *(Tables(f"barn/odg_people/{v}_{r}_seed0", ("--ci", "--reference", "odg_people"), also=(f"barn/{v}_{r}_seed0",))
+      for v in ("mapped", "unmapped") for r in ("turtlebot4", "jackal_box")),
     *(Compare(f"barn/{v}_jackal_box_seed0/vs_jackal_disc.md", f"barn/{v}_jackal_seed0", f"barn/{v}_jackal_box_seed0",
               ("disc", "box")) for v in ("mapped", "unmapped")),
     Tables("randobs_safe", ("--ci",)),
