@@ -167,9 +167,11 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     *(Tables(f"procgen_val_corner/{v}", ("--ci",)) for v in (
         "people_look", "people_nolook", "people_quiet1.0_blockoff", "people_quiet1.0_block0.5",
         "people_quiet2.0_blockoff", "people_quiet2.0_block0.5", "people_skipdyn",
-        "people_dynamic_skipdyn_off", "people_dynamic_skipdyn_on")),
+        "people_dynamic_skipdyn_off", "people_dynamic_skipdyn_on", "people_dynamic_tall", "people_dynamic_structure",
+        "people_structure")),
     *(Tables(f"procgen_val_people/{v}", ("--ci",)) for v in (
-        "quiet1.0", "quiet2.0", "seeds_shipped", "seeds_tall_renew", "seeds_caution3", "static_shipped", "seeds_skipdyn", "static_skipdyn")),
+        "quiet1.0", "quiet2.0", "seeds_shipped", "seeds_tall_renew", "seeds_caution3", "static_shipped", "seeds_skipdyn", "static_skipdyn",
+        "static_structure")),
     Tables("people_randobs", ("--ci", "--reference", "odg_people")),
     Tables("people_procgen", ("--ci", "--reference", "odg_people")),
     Tables("randobs_fixed_people", ("--ci", "--reference", "odg_people"), also=("randobs_fixed_mppi",)),
