@@ -188,6 +188,9 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     *(Compare(f"randobs_realistic/ideal_vs_realistic_{a}.md", a, "randobs_realistic", ("ideal", "realistic"),
               env_prefix="randobs") for a in ("paper_n10", "randobs_safe", "randobs_mppi")),
     Tables("procgen_realistic", ("--ci",)),
+    Tables("realistic_people", ("--ci", "--reference", "odg_people"), also=("randobs_realistic", "procgen_realistic")),
+    *(Compare(f"realistic_people/ideal_vs_realistic_{e}.md", a, "realistic_people", ("ideal", "realistic"), env_prefix=e)
+      for e, a in (("randobs", "people_randobs"), ("procgen", "people_procgen"))),
     Aggregate("procgen_realistic", "robustness_figure", ("robustness.csv", "robustness.md"),
               ideal=("procgen", "archive/v1/procgen")),  # v10's rows first; mppi (no policy) from v1's archive
     Tables("numerics/default_epyc_avx2"),
