@@ -193,6 +193,7 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
       for e, a in (("randobs", "people_randobs"), ("procgen", "people_procgen"))),
     Aggregate("procgen_realistic", "robustness_figure", ("robustness.csv", "robustness.md"),
               ideal=("procgen", "archive/v1/procgen")),  # v10's rows first; mppi (no policy) from v1's archive
+    Aggregate("robustness_geo", "robustness_figure", ("robustness.csv", "robustness.md"), ideal=("procgen",)),
     Tables("numerics/default_epyc_avx2"),
     Tables("numerics/portable_epyc_avx2"),
     Tables("numerics/default_epyc_zen3"),
