@@ -44,8 +44,8 @@ returns None, so the paper's loop follows its one plan. The interface is :class:
 * ``skip_tall`` (off by default; ``marks="seen"`` with ``mapper.bev.tall_m``): cells this frame
   sees an obstacle point at ``tall_m`` or higher in (:attr:`BEVGrid.tall_xy`: a standing person;
   the post-map boxes and bins are lower), off M's walls and furniture (two cells from any cell
-  that is not FREE), and their 8 neighbours,
-  are never marked from then on, and marks there are cleared. A person seen standing who then
+  that is not FREE), and their 8 neighbours, are never marked from then on, and marks there are
+  cleared. A person seen standing who then
   walks off out of view otherwise stays in M where they stood, and the next replan goes round
   the far side; a person who stays is still in the BEV, so the selector and the yield keep off
   them, and a second stall there closes the passage (``repeat_block_m``).
@@ -71,6 +71,12 @@ from odg.planning.segment import Segmentation
 from odg.planning.waypoints import ActiveWaypointTracker
 
 _RING = np.mgrid[-1:2, -1:2].reshape(2, 1, 9)  # a cell and its 8 neighbours, as (row, col) offsets
+
+
+def _outside(mask: np.ndarray, rows: np.ndarray, cols: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The cells (rows, cols) where ``mask`` is False."""
+    keep = ~mask[rows, cols]
+    return rows[keep], cols[keep]
 
 
 @dataclass(frozen=True)
@@ -262,19 +268,11 @@ class OnboardReplanner:
             cols = self._marks.shape[1]
             keep = ~np.isin(orow * cols + ocol, drow * cols + dcol)
             orow, ocol = orow[keep], ocol[keep]
-        if self.skip_tall and bev.tall_xy is not None and len(bev.tall_xy):
-            trow, tcol = cells_under(bev.tall_xy[:, 0], bev.tall_xy[:, 1], pose, self._grid)
-            off = ~self._structure()[trow, tcol]  # walls and furniture are tall too, and M holds them
-            trow, tcol = trow[off], tcol[off]
-            self._tall[np.clip(trow[:, None] + _RING[0], 0, self._tall.shape[0] - 1),
-                       np.clip(tcol[:, None] + _RING[1], 0, self._tall.shape[1] - 1)] = True
-            self._marks &= ~self._tall
-        if self.skip_tall and len(orow):
-            keep = ~self._tall[orow, ocol]
-            orow, ocol = orow[keep], ocol[keep]
-        if self.skip_structure and len(orow):
-            keep = ~self._structure()[orow, ocol]
-            orow, ocol = orow[keep], ocol[keep]
+        if self.skip_tall:
+            self._note_tall(bev, pose)
+            orow, ocol = _outside(self._tall, orow, ocol)
+        if self.skip_structure:
+            orow, ocol = _outside(self._structure(), orow, ocol)
         if len(frow):
             near = np.zeros(self._marks.shape, dtype=np.uint8)
             near[orow, ocol] = 1
@@ -283,6 +281,19 @@ class OnboardReplanner:
             self._marks[frow[~keep], fcol[~keep]] = False
         self._marks[orow, ocol] = True
         return len(orow)
+
+    def _note_tall(self, bev: BEVGrid, pose) -> None:
+        """``skip_tall``: flag the cells under this frame's tall points (off M's structure: walls
+        and furniture are tall too, and M holds them) and their 8 neighbours; clear marks there."""
+        if bev.tall_xy is None or not len(bev.tall_xy):
+            return
+        under = cells_under(bev.tall_xy[:, 0], bev.tall_xy[:, 1], pose, self._grid)
+        trow, tcol = _outside(self._structure(), *under)
+        rows, cols = self._tall.shape
+        ring_r = np.clip(trow[:, None] + _RING[0], 0, rows - 1)
+        ring_c = np.clip(tcol[:, None] + _RING[1], 0, cols - 1)
+        self._tall[ring_r, ring_c] = True
+        self._marks &= ~self._tall
 
     def _structure(self) -> np.ndarray:
         """M's cells that are not FREE (walls, which the overhead camera sees edge-on, and
