@@ -193,7 +193,7 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
       for e, a in (("randobs", "people_randobs"), ("procgen", "people_procgen"))),
     Aggregate("procgen_realistic", "robustness_figure", ("robustness.csv", "robustness.md"),
               ideal=("procgen", "archive/v1/procgen")),  # v10's rows first; mppi (no policy) from v1's archive
-    Aggregate("robustness_best", "robustness_figure", ("robustness.csv", "robustness.md"),
+    Aggregate("robustness", "robustness_figure", ("robustness.csv", "robustness.md"),
               ideal=("procgen", "archive/v1/procgen")),  # mppi's level 0 from v1's archive, as for procgen_realistic
     Tables("numerics/default_epyc_avx2"),
     Tables("numerics/portable_epyc_avx2"),

@@ -7,8 +7,8 @@
 # parameter on +sweep=robustness_val (the val offices), never here.
 #   python run.py -m +sweep=robustness hydra/launcher=joblib hydra.launcher.n_jobs=2
 #   python runners/robustness_figure.py multirun/robustness      # SR and CR against each level, with CIs
-# The two best methods alone at 1x and 2x (docs/results/robustness_best/; mppi with sweep_name=robustness_mppi):
-#   python run.py -m +sweep=robustness method=odg_plus_geo sensors.scale=1,2 hydra/launcher=joblib hydra.launcher.n_jobs=2   (and method=mppi)
+# Three methods alone at 1x and 2x (docs/results/robustness/; docs/sensors.md has the three commands):
+#   python run.py -m +sweep=robustness method=odg_plus_geo sensors.scale=1,2 hydra/launcher=joblib hydra.launcher.n_jobs=2   (and mppi, odg_full)
 sweep_name: robustness
 hydra:
   sweeper:
