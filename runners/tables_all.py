@@ -170,12 +170,13 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
         "people_dynamic_skipdyn_off", "people_dynamic_skipdyn_on", "people_dynamic_tall", "people_dynamic_structure",
         "people_structure")),
     *(Tables(f"procgen_val_people/{v}", ("--ci",)) for v in (
-        "quiet1.0", "quiet2.0", "seeds_shipped", "seeds_tall_renew", "seeds_caution3", "static_shipped", "seeds_skipdyn", "static_skipdyn",
-        "static_structure")),
+        "quiet1.0", "quiet2.0", "seeds_shipped", "seeds_tall_renew", "seeds_caution3", "static_shipped",
+        "seeds_skipdyn", "static_skipdyn", "static_structure")),
     Tables("people_randobs", ("--ci", "--reference", "odg_people")),
     Tables("people_procgen", ("--ci", "--reference", "odg_people")),
     Tables("randobs_fixed_people", ("--ci", "--reference", "odg_people"), also=("randobs_fixed_mppi",)),
-    Tables("randobs_reseed_people", ("--ci", "--reference", "odg_people"), also=("randobs_reseed", "randobs_reseed_mppi")),
+    Tables("randobs_reseed_people", ("--ci", "--reference", "odg_people"),
+           also=("randobs_reseed", "randobs_reseed_mppi")),
     Tables("people_randobs/first", ("--ci", "--reference", "odg_people")),
     Tables("people_procgen/first", ("--ci", "--reference", "odg_people")),
     Tables("randobs_mppi", ("--ci",)),
@@ -189,8 +190,8 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
               env_prefix="randobs") for a in ("paper_n10", "randobs_safe", "randobs_mppi")),
     Tables("procgen_realistic", ("--ci",)),
     Tables("realistic_people", ("--ci", "--reference", "odg_people"), also=("randobs_realistic", "procgen_realistic")),
-    *(Compare(f"realistic_people/ideal_vs_realistic_{e}.md", a, "realistic_people", ("ideal", "realistic"), env_prefix=e)
-      for e, a in (("randobs", "people_randobs"), ("procgen", "people_procgen"))),
+    *(Compare(f"realistic_people/ideal_vs_realistic_{e}.md", a, "realistic_people", ("ideal", "realistic"),
+              env_prefix=e) for e, a in (("randobs", "people_randobs"), ("procgen", "people_procgen"))),
     Aggregate("procgen_realistic", "robustness_figure", ("robustness.csv", "robustness.md"),
               ideal=("procgen", "archive/v1/procgen")),  # v10's rows first; mppi (no policy) from v1's archive
     Aggregate("robustness", "robustness_figure", ("robustness.csv", "robustness.md"),

@@ -29,6 +29,12 @@
 #   people SR 1.00, MCR 0.10                                                            <- shipped
 #   + memory.tall_renew (a tall mark renewed while seen standing from close): MCR 0.11 (not kept)
 #   + execution.caution_m 3.0 (caution from farther): MCR 0.22, SR 0.99 (not kept)
+# On the corner val offices with a person (env=procgen_val_corner_dynamic, 54; shipped: SR 0.80,
+# MCR 0.24), the same rule; off in odg/planning/replan.py, and not kept:
+#   replanner.skip_dynamic: the shipped outcomes (+sweep=procgen_val_corner_people_dynamic)
+#   replanner.skip_tall: the shipped outcomes (+sweep=procgen_val_corner_people_tall)
+#   replanner.skip_structure: SR 0.91, MCR 0.24, but the corner offices without a person
+#     SR 0.95 -> 0.90 (+sweep=procgen_val_corner_structure)
 # odg_safe keeps its own row; the first odg_people (before quiet_s and repeat_block_m) is
 # docs/results/people_randobs/first/ and people_procgen/first/.
 defaults:

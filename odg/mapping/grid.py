@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+import cv2
 import numpy as np
 
 FREE = 0
@@ -83,3 +84,9 @@ class OccupancyGrid:
                 origin_xy=tuple(f["origin_xy"].tolist()),
                 resolution=float(f["resolution"]),
             )
+
+
+def near_cells(mask: np.ndarray, cells: int) -> np.ndarray:
+    """The cells within ``cells`` cells (a square: Chebyshev distance) of a True cell of ``mask``."""
+    k = np.ones((2 * cells + 1, 2 * cells + 1), np.uint8)
+    return cv2.dilate(np.asarray(mask, dtype=np.uint8), k).astype(bool)

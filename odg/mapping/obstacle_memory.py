@@ -47,11 +47,10 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 
-import cv2
 import numpy as np
 
 from odg.mapping.bev import BEVGrid, three_state
-from odg.mapping.grid import FREE, OCCUPIED, OccupancyGrid
+from odg.mapping.grid import FREE, OCCUPIED, OccupancyGrid, near_cells
 from odg.mapping.mover_tracking import MoverTracker, Track
 
 
@@ -196,7 +195,7 @@ class ObstacleMemory:
         UNKNOWN, and its furniture, are not people). Each dilation is made once per map."""
         if kind not in self._near:
             solid = self._static.grid == OCCUPIED if kind == "occupied" else self._static.grid != FREE
-            self._near[kind] = cv2.dilate(solid.astype(np.uint8), np.ones((2 * cells + 1, 2 * cells + 1), np.uint8)).astype(bool)
+            self._near[kind] = near_cells(solid, cells)
         return _lookup(self._near[kind], self._static, xy, outside=kind == "structure")
 
     def _predicted_cells(self, bx: np.ndarray, by: np.ndarray, pose, t_s: float) -> np.ndarray:

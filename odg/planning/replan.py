@@ -66,7 +66,7 @@ import numpy as np
 from odg.errors import OdgError, PlanningError
 from odg.mapping.bev import BEVGrid, inflation_kernel
 from odg.mapping.bev_to_grid import bev_obstacle_cells, bev_seen_cells, cells_under
-from odg.mapping.grid import FREE, OCCUPIED, OccupancyGrid
+from odg.mapping.grid import FREE, OCCUPIED, OccupancyGrid, near_cells
 from odg.planning.segment import Segmentation
 from odg.planning.waypoints import ActiveWaypointTracker
 
@@ -293,14 +293,13 @@ class OnboardReplanner:
         ring_r = np.clip(trow[:, None] + _RING[0], 0, rows - 1)
         ring_c = np.clip(tcol[:, None] + _RING[1], 0, cols - 1)
         self._tall[ring_r, ring_c] = True
-        self._marks &= ~self._tall
+        self._marks[ring_r, ring_c] = False  # cells flagged before hold no mark: none is made there
 
     def _structure(self) -> np.ndarray:
         """M's cells that are not FREE (walls, which the overhead camera sees edge-on, and
         furniture) and those within two cells of them, made once per episode."""
         if self._near_structure is None:
-            solid = (self._grid.grid != FREE).astype(np.uint8)
-            self._near_structure = cv2.dilate(solid, np.ones((5, 5), np.uint8)).astype(bool)
+            self._near_structure = near_cells(self._grid.grid != FREE, 2)  # as ObstacleMemory's "structure"
         return self._near_structure
 
     def updated_grid(self) -> OccupancyGrid:
