@@ -8,6 +8,7 @@ defaults:
   - execution: sample0        # set by the method: how samples and d̂_trav become the PD waypoint
   - memory: none              # set by the method: none = per-frame BEV (the paper), rolling = obstacle memory
   - local_planner: none       # set by the method: none = the policy drives, mppi = classical MPPI baseline
+  - localizer: none           # none = odometry from the known start (the paper), map = the pose matched against M
   - policy: nomad_sim
   - robot: turtlebot4
   - camera: oakd

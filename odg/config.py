@@ -59,7 +59,7 @@ NON_RESULT_KEYS = ("hydra", "logger", "resume", "plot", "video", "sweep_name")
 # groups added after records existed, whose default option changes nothing: left out of the hash
 # when at that option, so adding the group does not invalidate finished episodes
 _NEUTRAL_DEFAULTS = {"replanner": "odg.planning.replan.NoReplanner", "sensors": "odg.sensors.Sensors"}
-_NEUTRAL_EMPTY = ("memory", "local_planner")  # groups whose default option is empty (nothing added)
+_NEUTRAL_EMPTY = ("memory", "local_planner", "localizer")  # groups whose default option is empty (nothing added)
 
 
 @functools.lru_cache(maxsize=16)

@@ -51,6 +51,7 @@ class Parts:
     memory: "ObstacleMemory | None" = None  # None: the per-frame BEV (the paper)
     local_planner: "MPPIPlanner | None" = None  # None: the policy drives; else a classical planner
     sensors: "Sensors | None" = None  # None: ideal sensors (conf/sensors/ideal.yaml)
+    localizer: Any = None  # None: dead reckoning (the paper); else a MapLocalizer (conf/localizer/map.yaml)
 
     def scene(self, path_index: int, episode_seed: int = 0) -> "Scene":
         """:func:`odg.eval.episode.prepare_scene` with these parts (the caller closes its world)."""
@@ -73,7 +74,7 @@ class Parts:
         return compose_method(self.selector, robot=self.robot, policy=policy, guidance=self.guidance,
                               execution=self.execution, local_planner=self.local_planner,
                               replanner=self.replanner, memory=self.memory, bev=self.bev,
-                              waypoint_index=self.settings.waypoint_index)
+                              waypoint_index=self.settings.waypoint_index, localizer=self.localizer)
 
 
 def instantiate_part(node: DictConfig, group: str) -> Any:
@@ -119,6 +120,7 @@ def build_parts(cfg: DictConfig) -> Parts:
         memory=instantiate_part(cfg.memory, "memory") if cfg.get("memory") else None,
         local_planner=instantiate_part(cfg.local_planner, "local_planner") if cfg.get("local_planner") else None,
         sensors=instantiate_part(cfg.sensors, "sensors") if cfg.get("sensors") else None,
+        localizer=instantiate_part(cfg.localizer, "localizer") if cfg.get("localizer") else None,
     )
 
 

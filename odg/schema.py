@@ -133,6 +133,27 @@ RULES: list[tuple[str, str, str]] = [
     ("replanner.skip_dynamic", "bool", ""),  # do not mark into M what appeared on floor seen before
     ("replanner.skip_tall", "bool", ""),  # do not mark into M where an obstacle was seen tall (a person)
     ("replanner.skip_structure", "bool", ""),  # do not mark into M beside M's own walls and furniture
+    # ---------------------------------------------------------------- localizer (conf/localizer/map.yaml)
+    ("localizer.period", "int >= 1", "cycles"),  # odg/mapping/map_localization.py: cycles between matches
+    ("localizer.window_m", "float > 0", "m"),
+    ("localizer.step_m", "float > 0", "m"),
+    ("localizer.window_deg", "float >= 0", "deg"),
+    ("localizer.step_deg", "float > 0", "deg"),
+    ("localizer.refine", "bool", ""),
+    ("localizer.sigma_m", "float > 0", "m"),
+    ("localizer.z_high", "float >= 0", "m"),
+    ("localizer.z_max", "float > 0", "m"),
+    ("localizer.max_range_m", "float > 0", "m"),
+    ("localizer.max_points", "int >= 1", ""),
+    ("localizer.min_points", "int >= 1", ""),
+    ("localizer.min_score", "float in [0, 1]", ""),
+    ("localizer.min_gain", "float >= 0", ""),
+    ("localizer.gain", "float in (0, 1]", ""),
+    ("localizer.prior", "float >= 0", ""),
+    ("localizer.max_dist_m", "float > 0", "m"),
+    ("localizer.ambiguity", "float >= 0", ""),
+    ("localizer.max_spread_m", "float >= 0", "m"),
+    ("localizer.max_spread_deg", "float >= 0", "deg"),
     # ---------------------------------------------------------------- local planner (conf/local_planner)
     ("local_planner.max_v", "float > 0", "m/s"),  # ${robot.max_v}
     ("local_planner.max_w", "float > 0", "rad/s"),  # ${robot.max_w}

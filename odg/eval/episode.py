@@ -287,10 +287,12 @@ def run_episode(
     last_cmd = (0.0, 0.0)  # what the wheels run until a late command arrives
     tracker = ActiveWaypointTracker(scene.segmentation.points, scene.segmentation.breakpoints)
     perception, selector, controller, replanner = method.perception, method.selector, method.controller, method.replanner
+    localizer = method.localizer
     controller.reset(int(seed))
     selector.reset()
     perception.reset(odo.pose, scene.grid)
     replanner.reset(scene.grid, scene.segmentation, goal, scene.planner, scene.segmenter)
+    localizer.reset(odo.pose, scene.grid)
 
     traj, odom = [world.true_pose()], [odo.pose.copy()]
     clock, log = StageClock(), defaultdict(list)
@@ -302,11 +304,18 @@ def run_episode(
     steps = 0
     for steps in range(1, max_steps + 1):
         pose, t = odo.pose, (steps - 1) * dt  # odometry pose (known start + relative tracking, §3.3.1)
+        with clock("render"):  # the simulator draws the camera's frame (on a robot the camera delivers it)
+            frame = sensors.onboard_frame(world.onboard_frame())
+        if localizer.active:  # beyond the paper: the pose matched against M (odg/mapping/map_localization.py)
+            with clock("localize"):
+                fixed = localizer.correct(frame.depth, pose, t)
+            log["localized"].append(None if fixed is None else np.round(localizer.events[-1].delta, 4).tolist())
+            if fixed is not None:
+                odo.pose = fixed
+                pose = odo.pose
         with clock("waypoint"):
             active, _ = tracker.update(pose[:2])  # active intermediate waypoint of the path
             d_hat = body_direction(pose, active)  # desired unit direction d̂ (body frame)
-        with clock("render"):  # the simulator draws the camera's frame (on a robot the camera delivers it)
-            frame = sensors.onboard_frame(world.onboard_frame())
         with clock("bev_select"):
             grid = perception.update(frame.depth, pose, t)  # BEV traversability map (None: read by no stage)
             sel = selector.select(grid, d_hat, waypoint=body_xy(pose, active))  # d̂_trav (Eq. 7)

@@ -2,7 +2,8 @@
 
 :class:`Method` holds one part per stage of the control loop (docs/architecture.md §9):
 perception (onboard depth -> BEV), selector (Eq. 7), controller (guided policy + execution + PD,
-or a local planner) and replanner. :func:`compose_method` is the one composition rule: the
+or a local planner), replanner, and the localizer (dead reckoning, the paper's; or the pose
+matched against M). :func:`compose_method` is the one composition rule: the
 method gets a perception stage only when one of its stages reads the BEV, and the memory (if
 any) goes into it. The factory calls it with the parts built from the config; tests call it with
 their doubles.
@@ -10,13 +11,14 @@ their doubles.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable
 
 from odg.control.controller import Controller, GuidedPolicy, LocalPlannerControl
 from odg.control.execution import Execution
 from odg.guidance.base import CostGuidance
 from odg.mapping.bev import traversability_bev
+from odg.mapping.map_localization import DeadReckoning
 from odg.mapping.obstacle_memory import ObstacleMemory
 from odg.mapping.perception import BevWithMemory, NoPerception, PerFrameBev, Perception
 from odg.planning.replan import NoReplanner, Replanner
@@ -30,6 +32,7 @@ class Method:
     selector: Selector
     controller: Controller
     replanner: Replanner
+    localizer: DeadReckoning = field(default_factory=DeadReckoning)  # or a MapLocalizer (beyond the paper)
 
 
 def compose_method(
@@ -44,6 +47,7 @@ def compose_method(
     memory: ObstacleMemory | None = None,
     bev: Callable = traversability_bev,
     waypoint_index: int = 2,
+    localizer=None,
 ) -> Method:
     """The method of these parts: a ``local_planner`` drives if given (no policy), else ``policy``
     sampled with ``guidance``; BEV perception (with ``memory``, if given) exists only when the
@@ -63,4 +67,4 @@ def compose_method(
         perception = BevWithMemory(robot.radius, memory, bev)
     else:
         perception = PerFrameBev(robot.radius, bev)
-    return Method(perception, selector, controller, replanner)
+    return Method(perception, selector, controller, replanner, DeadReckoning() if localizer is None else localizer)
