@@ -125,6 +125,23 @@ class _Scene:
         self.world.spawn_robot(s[0], s[1], np.radians(s[2]))
         self.frame = self.world.onboard_frame()
         self.selector = TraversabilitySelector()
+        from odg.mapping.map_localization import MapLocalizer
+        from odg.sim.groundtruth import scene_grid
+
+        # localizer=map's match at its most points: 300 of M's edge cells within 4 m, as a scan
+        # from 0.1 m and 1 deg off the pose (the frame's own points above 0.85 m are fewer here)
+        self.pose = np.array([s[0], s[1], np.radians(s[2])])
+        grid = scene_grid(parts.layout)
+        self.localizer = MapLocalizer()
+        self.localizer.reset(self.pose, grid)
+        rows, cols = np.nonzero(self.localizer._field == 1.0)
+        xy = grid.cell_to_world(rows, cols) - self.pose[:2]
+        xy = xy[np.hypot(*xy.T) < 4.0][:: max(1, int(np.hypot(*xy.T).size // 300))][:300]
+        self.scan = xy  # body frame at yaw 0
+        self.odom = self.pose + np.array([0.1, -0.05, np.radians(1.0)])
+
+    def localize(self):
+        return self.localizer.correct_scan(self.scan, self.odom, 0.0)
 
     def bev_select(self, d_hat):
         f = self.frame.depth
@@ -284,7 +301,8 @@ def main(argv=None) -> int:
         sens, frame0 = _realistic_sensors(), scene.world.onboard_frame()
         sim_stage = _interleaved({"render": scene.world.onboard_frame,
                                   "physics": lambda: scene.world.step(0.2, 0.3, 0.25),
-                                  "sensors": lambda: (sens.onboard_frame(frame0), sens.drive())}, a.repeats)
+                                  "sensors": lambda: (sens.onboard_frame(frame0), sens.drive()),
+                                  "localize": scene.localize}, a.repeats)
         print(f"simulator: onboard render {sim_stage['render']:.2f} ms, physics step (0.25 s) {sim_stage['physics']:.2f} ms; "
               f"sensors=realistic per cycle (stereo depth model + drive error) {sim_stage['sensors']:.2f} ms")
         torch.manual_seed(0)  # the random weights of the full-size model
@@ -306,6 +324,8 @@ def main(argv=None) -> int:
           f"(full-size: {full[best]['ratio']:.3f}; target <= 0.25)")
     print(f"sensors=realistic: {sim_stage['sensors']:.2f} ms per cycle = {sim_stage['sensors'] / s['cycle']:.3f} "
           f"of the shipped checkpoint's {DEFAULT_ENGINE} cycle (target <= 0.05)")
+    print(f"localizer=map: {sim_stage['localize']:.2f} ms per match, every 4th cycle: {sim_stage['localize'] / 4 / s['cycle']:.3f} "
+          f"of the cycle")
     print(f"ratio cycle/official={d['ratio']:.3f} guidance_overhead={d['guidance_overhead']:.3f} "
           f"sim_ratio={s['ratio']:.3f}")
     write_results(a.json, __file__, {
@@ -316,6 +336,7 @@ def main(argv=None) -> int:
         "default_engine": DEFAULT_ENGINE,
         "simulator": {"render_ms": sim_stage["render"], "physics_ms": sim_stage["physics"],
                       "sensors_realistic_ms": sim_stage["sensors"],
+                      "localize_match_ms": sim_stage["localize"],
                       "physics_simulated_s": 0.25},
         "models": {"full": _model_figures(full, labels["full"], full_model, engines),
                    "sim": _model_figures(sim, labels["sim"], sim_model, engines)},

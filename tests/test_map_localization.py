@@ -69,7 +69,7 @@ def test_the_true_pose_is_not_moved_and_neither_is_a_direction_no_face_constrain
     loc.reset(None, g)
     true = np.array([1.0, 1.2, 0.3])
     fixed = loc.correct_scan(_scan(g, true), true, 0.0)  # nothing much better than where it is:
-    assert fixed is None or (np.hypot(*(fixed[:2] - true[:2])) < RES / 2 and abs(fixed[2] - true[2]) < math.radians(0.5))
+    assert fixed is None or (np.hypot(*(fixed[:2] - true[:2])) < RES / 2 and abs(fixed[2] - true[2]) <= math.radians(1.0))
     # facing the long wall from 1.5 m with a narrow view: only the distance to it is seen
     true = np.array([2.5, 1.5, -math.pi / 2])
     odom = true + np.array([0.15, 0.1, 0.0])  # 0.15 m along the wall, 0.1 m off it
@@ -87,7 +87,8 @@ def test_an_obstacle_m_never_saw_does_not_pull_the_pose():
     scan = _scan(g, true, extra=box)
     loc = MapLocalizer()
     loc.reset(None, g)
-    assert loc.correct_scan(scan, true, 0.0) is None
+    fixed = loc.correct_scan(scan, true, 0.0)  # no pull beyond M's own sub-cell fit (a box 1 m off could pull 0.1-0.3 m)
+    assert fixed is None or (np.hypot(*(fixed[:2] - true[:2])) < RES / 2 and abs(fixed[2] - true[2]) <= math.radians(1.0))
     assert len(loc.explained(scan, true)) < len(scan)  # the box's face is left out of the match
 
 

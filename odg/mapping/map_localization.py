@@ -102,20 +102,28 @@ def match_scores(field: np.ndarray, grid: OccupancyGrid, points: np.ndarray, pos
     ``(pose.x + dx, pose.y + dy, pose.yaw + dyaw)``: (len(dyaws), len(offsets_xy))."""
     yaw = float(pose[2]) + np.asarray(dyaws, dtype=np.float64)
     c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
-    rx = c * points[None, :, 0] - s * points[None, :, 1]  # (T, N) world offsets from the centre
-    ry = s * points[None, :, 0] + c * points[None, :, 1]
-    ox = float(pose[0]) + offsets_xy[:, 0]  # (K,)
-    oy = float(pose[1]) + offsets_xy[:, 1]
-    return _values(field, grid, rx[:, None, :] + ox[None, :, None], ry[:, None, :] + oy[None, :, None]).mean(axis=-1)
+    res = grid.resolution  # in cells from M's origin, float32 (exact to ~1e-5 cells at room scale): the (T, K, N) arrays are the cost
+    rx = ((c * points[None, :, 0] - s * points[None, :, 1]) / res).astype(np.float32)  # (T, N) offsets from the centre
+    ry = ((s * points[None, :, 0] + c * points[None, :, 1]) / res).astype(np.float32)
+    ox = ((float(pose[0]) + offsets_xy[:, 0] - grid.origin_xy[0]) / res).astype(np.float32)  # (K,)
+    oy = ((float(pose[1]) + offsets_xy[:, 1] - grid.origin_xy[1]) / res).astype(np.float32)
+    return _cells(field, rx[:, None, :] + ox[None, :, None], ry[:, None, :] + oy[None, :, None]).mean(axis=-1)
 
 
 def _values(field: np.ndarray, grid: OccupancyGrid, wx: np.ndarray, wy: np.ndarray) -> np.ndarray:
     """``field`` at world points (any shape); 0 off M."""
-    col = np.floor((wx - grid.origin_xy[0]) / grid.resolution).astype(np.int64)
-    row = np.floor((wy - grid.origin_xy[1]) / grid.resolution).astype(np.int64)
+    return _cells(field, (wx - grid.origin_xy[0]) / grid.resolution, (wy - grid.origin_xy[1]) / grid.resolution)
+
+
+def _cells(field: np.ndarray, cx: np.ndarray, cy: np.ndarray) -> np.ndarray:
+    """``field`` at continuous cell coordinates (any shape); 0 off M (a ring of zeros around the
+    field takes every index clipped to it: no mask, one gather)."""
     rows, cols = field.shape
-    inside = (row >= 0) & (row < rows) & (col >= 0) & (col < cols)
-    return np.where(inside, field[np.clip(row, 0, rows - 1), np.clip(col, 0, cols - 1)], 0.0)
+    padded = np.zeros((rows + 2, cols + 2), np.float32)
+    padded[1:-1, 1:-1] = field
+    col = np.clip(np.floor(cx) + 1, 0, cols + 1).astype(np.int32)
+    row = np.clip(np.floor(cy) + 1, 0, rows + 1).astype(np.int32)
+    return np.take(padded, row * np.int32(cols + 2) + col)
 
 
 def _axis(half: float, step: float) -> np.ndarray:
