@@ -154,6 +154,7 @@ RULES: list[tuple[str, str, str]] = [
     ("localizer.ambiguity", "float >= 0", ""),
     ("localizer.max_spread_m", "float >= 0", "m"),
     ("localizer.max_spread_deg", "float >= 0", "deg"),
+    ("localizer.confirm_m", "float > 0 | null", "m"),
     # ---------------------------------------------------------------- local planner (conf/local_planner)
     ("local_planner.max_v", "float > 0", "m/s"),  # ${robot.max_v}
     ("local_planner.max_w", "float > 0", "rad/s"),  # ${robot.max_w}

@@ -126,3 +126,25 @@ def test_the_default_is_dead_reckoning_and_adds_nothing_to_the_hash():
     assert config_hash(base) == config_hash(no_group) != config_hash(on)
     loc = build_parts(on).localizer
     assert isinstance(loc, MapLocalizer) and loc.z_high == 0.85 and loc.z_max == 2.0
+
+
+def test_an_episode_records_each_match_and_moves_its_odometry_by_it(tiny_conf_dir, tiny_checkpoint, tmp_path):
+    from hydra import compose, initialize_config_dir
+
+    import run as run_module
+    from conftest import ROOT
+
+    common = [f"hydra.searchpath=[file://{tiny_conf_dir}]", "env=tiny", f"policy.checkpoint={tiny_checkpoint}",
+              "episode.time_budget_s=2.0", "method=odg_plus_geo", "episode.odometry_noise.trans_frac_std=0.3"]
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        dead = run_module.run(compose("config", overrides=common), tmp_path / "dead")
+        fixed = run_module.run(compose("config", overrides=common + ["localizer=map", "localizer.period=1",
+                                                                     "localizer.min_points=5"]), tmp_path / "map")
+    assert "localized" not in dead["log"] and "localize" not in dead["stage_ms"] and "localize" in fixed["stage_ms"]
+    marks = fixed["log"]["localized"]
+    assert len(marks) == fixed["steps"] and any(marks)  # one entry per cycle; at least one correction
+    assert fixed["trajectory"][0] == dead["trajectory"][0]
+    # the first cycle's correction is applied before the cycle acts: its odometry after the step
+    # is the corrected pose plus the step's motion, so the first record differs from dead reckoning's
+    k = next(i for i, m in enumerate(marks) if m)
+    assert fixed["odometry"][: k + 1] == dead["odometry"][: k + 1] and fixed["odometry"][k + 1] != dead["odometry"][k + 1]

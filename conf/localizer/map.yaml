@@ -24,3 +24,4 @@ max_dist_m: 0.3      # scan points farther from M's edges are left out (what M d
 ambiguity: 0.03      # candidates scoring within this of the best fit as well; along a direction
 max_spread_m: 0.05   # they spread wider than this (std; a single wall), no correction is made,
 max_spread_deg: 1.0  # nor in yaw past this
+confirm_m: null      # m: apply a correction only when the previous match proposed one this near (null: always)

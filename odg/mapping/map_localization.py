@@ -21,7 +21,9 @@ scan (Thrun, Burgard & Fox, *Probabilistic Robotics*, §6.4):
   pose along it fits), the correction along that direction is dropped, and the yaw's likewise;
 * the update: the best pose replaces the odometry pose, scaled by ``gain``, when the scan has
   ``min_points`` points, scores ``min_score`` or better and beats the uncorrected pose by
-  ``min_gain``.
+  ``min_gain``; with ``confirm_m``, only when the previous match proposed a correction within
+  ``confirm_m`` of this one (a drift persists from one match to the next, a chance fit of one
+  view seldom does).
 
 Why high points and edges, measured on randobs runs under ``sensors=realistic``: M is what the
 overhead camera sees from above, a tabletop's footprint, while the onboard camera, 0.25 m up,
@@ -154,7 +156,8 @@ class MapLocalizer:
                  z_max: float = 2.0, max_range_m: float = 4.0, max_points: int = 300, min_points: int = 30,
                  min_score: float = 0.5, min_gain: float = 0.02, gain: float = 1.0, prior: float = 0.02,
                  max_dist_m: float = 0.3, ambiguity: float = 0.03, max_spread_m: float = 0.05,
-                 max_spread_deg: float = 1.0, d_min: float = D_MIN, d_max: float = D_MAX) -> None:
+                 max_spread_deg: float = 1.0, confirm_m: float | None = None, d_min: float = D_MIN,
+                 d_max: float = D_MAX) -> None:
         for name, v in (("period", period), ("window_m", window_m), ("step_m", step_m), ("step_deg", step_deg),
                         ("sigma_m", sigma_m), ("max_range_m", max_range_m), ("max_points", max_points),
                         ("max_dist_m", max_dist_m)):
@@ -171,6 +174,10 @@ class MapLocalizer:
         self.max_dist_m, self.d_min, self.d_max = float(max_dist_m), float(d_min), float(d_max)
         self.ambiguity, self.max_spread_m = float(ambiguity), float(max_spread_m)
         self.max_spread_rad = math.radians(max_spread_deg)
+        if confirm_m is not None and not confirm_m > 0:
+            raise ValueError(f"localizer.confirm_m must be > 0 (or null), got {confirm_m}")
+        self.confirm_m = None if confirm_m is None else float(confirm_m)
+        self._proposed: np.ndarray | None = None
         self._grid: OccupancyGrid | None = None
         self._field: np.ndarray | None = None
         self.events: list[Correction] = []
@@ -179,6 +186,7 @@ class MapLocalizer:
         self._grid = grid
         self._field = None if grid is None else edge_field(grid, self.sigma_m)
         self._cycle = 0
+        self._proposed = None
         self.events = []
 
     def scan(self, frame) -> np.ndarray:
@@ -209,7 +217,13 @@ class MapLocalizer:
         best = np.array([*(keep_xy @ best[:2]), best[2] if keep_yaw else 0.0])
         after = float(self.scores(points, pose, best[None, :2], best[2:])[0, 0])
         if after < self.min_score or self._adjusted(after, best) - before < self.min_gain:
+            self._proposed = None
             return None
+        if self.confirm_m is not None:  # the previous match must have proposed nearly the same
+            previous, self._proposed = self._proposed, best
+            if previous is None or np.hypot(*(best[:2] - previous[:2])) > self.confirm_m:
+                return None
+            self._proposed = None  # applied: the next match proposes from the corrected pose
         delta = self.gain * best
         self.events.append(Correction(float(t_s), tuple(round(float(d), 4) for d in delta), round(before, 4),
                                       round(after, 4), len(points)))
