@@ -150,7 +150,7 @@ RULES: list[tuple[str, str, str]] = [
     ("localizer.min_gain", "float >= 0", ""),
     ("localizer.gain", "float in (0, 1]", ""),
     ("localizer.prior", "float >= 0", ""),
-    ("localizer.max_dist_m", "float > 0", "m"),
+    ("localizer.max_dist_m", "float > 0 | null", "m"),
     ("localizer.ambiguity", "float >= 0", ""),
     ("localizer.max_spread_m", "float >= 0", "m"),
     ("localizer.max_spread_deg", "float >= 0", "deg"),

@@ -89,7 +89,9 @@ def test_an_obstacle_m_never_saw_does_not_pull_the_pose():
     loc.reset(None, g)
     fixed = loc.correct_scan(scan, true, 0.0)  # no pull beyond M's own sub-cell fit (a box 1 m off could pull 0.1-0.3 m)
     assert fixed is None or (np.hypot(*(fixed[:2] - true[:2])) < RES / 2 and abs(fixed[2] - true[2]) <= math.radians(1.0))
-    assert len(loc.explained(scan, true)) < len(scan)  # the box's face is left out of the match
+    ungated = MapLocalizer(max_dist_m=None)
+    ungated.reset(None, g)
+    assert len(loc.explained(scan, true)) < len(scan) == len(ungated.explained(scan, true))  # the gate leaves the box out
 
 
 def test_too_few_points_or_no_map_mean_no_match_and_every_period_th_cycle_is_matched():

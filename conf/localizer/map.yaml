@@ -20,7 +20,7 @@ min_score: 0.5       # the best pose's mean field value (1: every point on an ed
 min_gain: 0.02       # and it must beat the odometry pose by this much
 gain: 1.0            # the share of the correction applied
 prior: 0.02          # the score lost by a correction at the window's edge: ties go to no correction
-max_dist_m: 0.3      # scan points farther from M's edges are left out (what M does not hold)
+max_dist_m: 0.3      # scan points farther from M's edges at the odometry pose are left out (null: none; val: docs/sensors.md)
 ambiguity: 0.03      # candidates scoring within this of the best fit as well; along a direction
 max_spread_m: 0.05   # they spread wider than this (std; a single wall), no correction is made,
 max_spread_deg: 1.0  # nor in yaw past this

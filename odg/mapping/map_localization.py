@@ -13,7 +13,7 @@ scan (Thrun, Burgard & Fox, *Probabilistic Robotics*, §6.4):
   of walls and furniture);
 * the scan: the onboard frame's points between ``z_high`` and ``z_max`` within ``max_range_m``
   (stereo noise grows as z^2), one per 5 cm cell, at most ``max_points``; of these, the points
-  within ``max_dist_m`` of an edge at the odometry pose;
+  within ``max_dist_m`` of an edge at the odometry pose (a gate chosen on val);
 * the match: every ``period`` control cycles, the mean of ``L`` over the scan at each candidate
   pose on a grid around the odometry pose (``window_m``, ``window_deg``; then a finer grid
   around the best), less a small ``prior`` on the size of the correction; where the candidates
@@ -34,8 +34,7 @@ matches 0.15 m off the true pose scored above it; adding the floor seen in front
 pulled the match by the floor under a table. Above ``z_high`` (0.85 m: tabletops are 0.75 m,
 the post-map boxes at most 0.8 m) the camera sees only what stands from the floor up, walls and
 tall furniture, whose faces are where M's edges are; the edge field then costs a shift either
-way. The camera sees that high only from ~1.9 m on. Obstacles M does not hold (people) lie off
-its edges and are left out by ``max_dist_m``.
+way. The camera sees that high only from ~1.9 m on.
 
 A grid search instead of AMCL's particle filter or ICP: the correction is small between two
 matches (the drive errs by a few per cent of 0.3 m/s), the search is exhaustive over that
@@ -155,12 +154,12 @@ class MapLocalizer:
                  step_deg: float = 1.0, refine: bool = True, sigma_m: float = 0.05, z_high: float = 0.85,
                  z_max: float = 2.0, max_range_m: float = 4.0, max_points: int = 300, min_points: int = 30,
                  min_score: float = 0.5, min_gain: float = 0.02, gain: float = 1.0, prior: float = 0.02,
-                 max_dist_m: float = 0.3, ambiguity: float = 0.03, max_spread_m: float = 0.05,
+                 max_dist_m: float | None = 0.3, ambiguity: float = 0.03, max_spread_m: float = 0.05,
                  max_spread_deg: float = 1.0, confirm_m: float | None = None, d_min: float = D_MIN,
                  d_max: float = D_MAX) -> None:
         for name, v in (("period", period), ("window_m", window_m), ("step_m", step_m), ("step_deg", step_deg),
                         ("sigma_m", sigma_m), ("max_range_m", max_range_m), ("max_points", max_points),
-                        ("max_dist_m", max_dist_m)):
+                        ("max_dist_m", 1.0 if max_dist_m is None else max_dist_m)):
             if not v > 0:
                 raise ValueError(f"localizer.{name} must be > 0, got {v}")
         if not 0.0 < gain <= 1.0:
@@ -171,7 +170,8 @@ class MapLocalizer:
         self.sigma_m, self.z_high, self.z_max = float(sigma_m), float(z_high), float(z_max)
         self.max_range_m, self.max_points, self.min_points = float(max_range_m), int(max_points), int(min_points)
         self.min_score, self.min_gain, self.gain, self.prior = float(min_score), float(min_gain), float(gain), float(prior)
-        self.max_dist_m, self.d_min, self.d_max = float(max_dist_m), float(d_min), float(d_max)
+        self.max_dist_m = None if max_dist_m is None else float(max_dist_m)
+        self.d_min, self.d_max = float(d_min), float(d_max)
         self.ambiguity, self.max_spread_m = float(ambiguity), float(max_spread_m)
         self.max_spread_rad = math.radians(max_spread_deg)
         if confirm_m is not None and not confirm_m > 0:
@@ -232,9 +232,14 @@ class MapLocalizer:
         return out
 
     def explained(self, points: np.ndarray, pose) -> np.ndarray:
-        """The scan without the points farther than ``max_dist_m`` from an edge of M at ``pose``:
-        what M does not hold (a person). Left in, such a point scores 0 at the true pose and
-        pulls the match toward a pose that lays it on an edge."""
+        """The scan without the points farther than ``max_dist_m`` from an edge of M at ``pose``
+        (None: every point). Such a point, left in, scores 0 at the true pose and may pull the
+        match toward a pose that lays it on an edge; but once the pose is off by more than
+        ``max_dist_m`` the gate drops the very points that would correct it. On the val offices
+        without the gate: SR 0.93 at twice the realistic drive error (0.80 with it), but 0.93 under
+        sensors=realistic (1.00 with it); kept (docs/sensors.md)."""
+        if self.max_dist_m is None:
+            return points
         return points[field_values(self._field, self._grid, points, pose) >= math.exp(-0.5 * (self.max_dist_m / self.sigma_m) ** 2)]
 
     def scores(self, points: np.ndarray, pose, offsets_xy: np.ndarray, dyaws: np.ndarray) -> np.ndarray:
