@@ -196,6 +196,8 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
               ideal=("procgen", "archive/v1/procgen")),  # v10's rows first; mppi (no policy) from v1's archive
     Aggregate("robustness", "robustness_figure", ("robustness.csv", "robustness.md"),
               ideal=("procgen", "archive/v1/procgen")),  # mppi's level 0 from v1's archive, as for procgen_realistic
+    Aggregate("localizer_val", "variant_table", ("variant_table.md",),
+              extra=("--key", "localizer._target_", "--key", "localizer.max_dist_m", "--key", "localizer.confirm_m")),
     Tables("numerics/default_epyc_avx2"),
     Tables("numerics/portable_epyc_avx2"),
     Tables("numerics/default_epyc_zen3"),

@@ -1,0 +1,40 @@
+"""odg/analysis/variant_table.py: one method under config variants, per env family and sensor setting."""
+
+from __future__ import annotations
+
+import pytest
+
+from odg.analysis.variant_table import config_value, sensors_setting, variant_markdown, variant_rows
+
+
+def _rec(env, path, seed, success, loc=None, levels=None, scale=1.0, err=0.0):
+    cfg = {"localizer": loc or None, "sensors": {"_target_": "odg.sensors.Sensors", "scale": scale}}
+    return {"method": "m", "env": env, "path": path, "seed": seed, "success": success, "collided": False, "spl": 1.0 * success,
+            "config": cfg, "sensors": {"levels": levels} if levels else None,
+            "trajectory": [[0, 0, 0], [1, 0, 0]], "odometry": [[0, 0, 0], [1 + err, 0, 0]]}
+
+
+def test_rows_pair_each_variant_with_the_reference_over_the_same_episodes():
+    loc = {"_target_": "odg.mapping.map_localization.MapLocalizer", "max_dist_m": 0.3}
+    drive = {"actuation": {"speed_error_std": 0.1}, "onboard": None}
+    recs = [_rec(f"office_{i}", 1, 0, i < 5, levels=drive, scale=2) for i in range(8)]
+    recs += [_rec(f"office_{i}", 1, 0, i < 7, loc=loc, levels=drive, scale=2, err=0.1 * i) for i in range(8)]
+    recs += [_rec("office_0", 1, 0, True)]  # ideal sensors: a row of its own, no reference there
+    rows = variant_rows(recs, ["localizer._target_", "localizer.max_dist_m"])
+    assert [(r["env"], r["sensors"], tuple(r["variant"].values())) for r in rows] == [
+        ("office", "actuation x2", ("none", "none")),
+        ("office", "actuation x2", ("odg.mapping.map_localization.MapLocalizer", "0.3")), ("office", "ideal", ("none", "none"))]
+    base, fixed = rows[0], rows[1]
+    assert fixed["sr"].mean == pytest.approx(7 / 8) and base["sr"].mean == pytest.approx(5 / 8)
+    assert (fixed["lost"], fixed["gained"], fixed["pairs"]) == (0, 2, 8) and fixed["p"] == pytest.approx(0.5)
+    assert base["p"] is None and fixed["err_max"] == pytest.approx(0.7) and fixed["err_median"] == pytest.approx(0.35)
+    md = variant_markdown(rows)
+    assert "| m | office | actuation x2 | MapLocalizer | 0.3 | 8 | 0.88" in md and "| reference |" in md
+
+
+def test_unset_groups_and_ideal_sensors_read_as_such():
+    r = _rec("randobs", 1, 0, True)
+    assert config_value(r, "localizer._target_") == "none" and config_value(r, "sensors.scale") == 1.0
+    assert sensors_setting(r) == "ideal"
+    every = {k: {"x": 1} for k in ("onboard", "overhead", "calibration", "actuation")}
+    assert sensors_setting(_rec("randobs", 1, 0, True, levels=every)) == "realistic"
