@@ -90,9 +90,11 @@ class Aggregate:
     files: tuple[str, ...]
     extra: tuple[str, ...] = ()  # more arguments, as given
     ideal: tuple[str, ...] = ()  # results folders whose archives go in as ``--ideal`` (robustness_figure)
+    also: tuple[str, ...] = ()  # results folders whose archives go in as ``--with`` (variant_table)
 
     def _ideal(self, root: str) -> list[str]:
-        return [a for f in self.ideal for a in ("--ideal", f"{root}/{f}/{ARCHIVE}")]
+        return ([a for f in self.ideal for a in ("--ideal", f"{root}/{f}/{ARCHIVE}")]
+                + [a for f in self.also for a in ("--with", f"{root}/{f}/{ARCHIVE}")])
 
     def argv(self, out: Path) -> list[str]:
         return [str(RESULTS / self.folder / ARCHIVE), "--out", str(out), *self.extra, *self._ideal(str(RESULTS))]
@@ -198,6 +200,9 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
               ideal=("procgen", "archive/v1/procgen")),  # mppi's level 0 from v1's archive, as for procgen_realistic
     Aggregate("localizer_val", "variant_table", ("variant_table.md",),
               extra=("--key", "localizer._target_", "--key", "localizer.max_dist_m", "--key", "localizer.confirm_m")),
+    Aggregate("localizer", "variant_table", ("variant_table.md",),  # beside the same episodes' dead-reckoning runs
+              extra=("--key", "localizer._target_", "--methods", "odg_plus_geo,odg_people", "--compared-only"),
+              also=("randobs_realistic", "procgen_realistic", "realistic_people", "robustness")),
     Tables("numerics/default_epyc_avx2"),
     Tables("numerics/portable_epyc_avx2"),
     Tables("numerics/default_epyc_zen3"),

@@ -26,6 +26,8 @@ def main(argv=None) -> int:
     ap.add_argument("--with", dest="also", action="append", default=[], type=Path, metavar="RECORDS",
                     help="more records (sweep dir or archive) to set beside them, e.g. the same episodes' reference runs")
     ap.add_argument("--methods", default=None, metavar="A,B,...", help="keep these methods only")
+    ap.add_argument("--compared-only", action="store_true",
+                    help="leave out the (method, env, sensors) groups with a single variant")
     ap.add_argument("--out", type=Path, default=None)
     a = ap.parse_args(argv)
     with user_errors():
@@ -35,7 +37,13 @@ def main(argv=None) -> int:
         records = [r for p in (a.records, *a.also) for r in load_sweep_records(p)]
         if a.methods:
             records = [r for r in records if r["method"] in a.methods.split(",")]
-        md = variant_markdown(variant_rows(records, a.key))
+        rows = variant_rows(records, a.key)
+        if a.compared_only:
+            from collections import Counter
+
+            count = Counter((r["method"], r["env"], r["sensors"]) for r in rows)
+            rows = [r for r in rows if count[(r["method"], r["env"], r["sensors"])] > 1]
+        md = variant_markdown(rows)
         out = a.out or (a.records.parent if a.records.is_file() else a.records)
         out.mkdir(parents=True, exist_ok=True)
         (out / "variant_table.md").write_text(md)

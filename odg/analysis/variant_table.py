@@ -3,7 +3,8 @@
 Records are grouped by method, env family (``procgen_val_3``: ``procgen_val``), the values of config keys (dotted paths into a record's ``config``, e.g.
 ``localizer.max_dist_m``; a group absent from the config reads ``none``) and by the sensors that
 erred (the record's ``sensors.levels``; ``ideal`` without). Each row gives SR and CR with
-percentile-bootstrap 95 % CIs over layouts (:func:`odg.analysis.stats.cluster_bootstrap`), SPL,
+percentile-bootstrap 95 % CIs over layouts (:func:`odg.analysis.stats.cluster_bootstrap`; over
+the (layout, path) scenes for a family of one layout, as randobs), SPL,
 the pose error at the end (the odometry's distance from the true pose, median and largest), and,
 against the row of the reference variant under the same sensors, the successes lost and gained
 over the same episodes (method, env, path, seed) and McNemar's exact p.
@@ -59,7 +60,8 @@ def variant_rows(records: list[dict], keys: list[str], reference: tuple | None =
     for (method, fam, sens, variant), rs in sorted(groups.items()):
         base = {(x["env"], x["path"], x["seed"]): x for x in groups.get((method, fam, sens, ref), [])}
         pairs = [(base[k]["success"], r["success"]) for r in rs if (k := (r["env"], r["path"], r["seed"])) in base]
-        envs = [r["env"] for r in rs]
+        # CIs over layouts; a family of one layout (randobs) over its (layout, path) scenes
+        envs = [r["env"] if r["env"] != fam else f"{r['env']}:p{r['path']}" for r in rs]
         err = [end_pose_error(r) for r in rs]
         test = mcnemar_exact([float(a) - float(b) for a, b in pairs]) if pairs and variant != ref else None
         rows.append(dict(method=method, env=fam, sensors=sens, variant=dict(zip(keys, variant)), n=len(rs),
