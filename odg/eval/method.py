@@ -18,7 +18,7 @@ from odg.control.controller import Controller, GuidedPolicy, LocalPlannerControl
 from odg.control.execution import Execution
 from odg.guidance.base import CostGuidance
 from odg.mapping.bev import traversability_bev
-from odg.mapping.map_localization import DeadReckoning
+from odg.mapping.map_localization import DeadReckoning, Localizer
 from odg.mapping.obstacle_memory import ObstacleMemory
 from odg.mapping.perception import BevWithMemory, NoPerception, PerFrameBev, Perception
 from odg.planning.replan import NoReplanner, Replanner
@@ -32,7 +32,7 @@ class Method:
     selector: Selector
     controller: Controller
     replanner: Replanner
-    localizer: DeadReckoning = field(default_factory=DeadReckoning)  # or a MapLocalizer (beyond the paper)
+    localizer: Localizer = field(default_factory=DeadReckoning)  # or a MapLocalizer (beyond the paper)
 
 
 def compose_method(
@@ -47,7 +47,7 @@ def compose_method(
     memory: ObstacleMemory | None = None,
     bev: Callable = traversability_bev,
     waypoint_index: int = 2,
-    localizer=None,
+    localizer: Localizer | None = None,
 ) -> Method:
     """The method of these parts: a ``local_planner`` drives if given (no policy), else ``policy``
     sampled with ``guidance``; BEV perception (with ``memory``, if given) exists only when the

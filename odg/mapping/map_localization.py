@@ -46,6 +46,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Protocol
 
 import cv2
 import numpy as np
@@ -130,6 +131,21 @@ def _cells(field: np.ndarray, cx: np.ndarray, cy: np.ndarray) -> np.ndarray:
 def _axis(half: float, step: float) -> np.ndarray:
     n = int(round(half / step))
     return np.arange(-n, n + 1, dtype=np.float64) * step
+
+
+class Localizer(Protocol):
+    """``reset(start_pose, grid)`` once per episode (``grid``: the overhead map M);
+    ``correct(depth_frame, odometry_pose, t_s)`` once per cycle -> the corrected pose, or None.
+    ``active`` False: the loop neither asks it nor logs it (the paper's dead reckoning)."""
+
+    active: bool
+    events: list
+
+    def reset(self, start_pose, grid: OccupancyGrid | None = None) -> None:
+        ...
+
+    def correct(self, frame, pose, t_s: float) -> np.ndarray | None:
+        ...
 
 
 class DeadReckoning:
