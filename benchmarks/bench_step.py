@@ -125,7 +125,7 @@ class _Scene:
         self.world.spawn_robot(s[0], s[1], np.radians(s[2]))
         self.frame = self.world.onboard_frame()
         self.selector = TraversabilitySelector()
-        from odg.mapping.map_localization import MapLocalizer
+        from odg.mapping.map_localization import MapLocalizer, edge_field
         from odg.sim.groundtruth import scene_grid
 
         # localizer=map's match at its most points: 300 of M's edge cells within 4 m, as a scan
@@ -134,7 +134,7 @@ class _Scene:
         grid = scene_grid(parts.layout)
         self.localizer = MapLocalizer()
         self.localizer.reset(self.pose, grid)
-        rows, cols = np.nonzero(self.localizer._field == 1.0)
+        rows, cols = np.nonzero(edge_field(grid, self.localizer.sigma_m) == 1.0)
         xy = grid.cell_to_world(rows, cols) - self.pose[:2]
         xy = xy[np.hypot(*xy.T) < 4.0][:: max(1, int(np.hypot(*xy.T).size // 300))][:300]
         self.scan = xy  # body frame at yaw 0

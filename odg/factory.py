@@ -22,6 +22,7 @@ if TYPE_CHECKING:
     from odg.eval.episode import EpisodeSettings, Scene
     from odg.eval.method import Method
     from odg.guidance.base import CostGuidance
+    from odg.mapping.map_localization import Localizer
     from odg.mapping.obstacle_memory import ObstacleMemory
     from odg.planning.replan import Replanner
     from odg.selection.base import Selector
@@ -51,7 +52,7 @@ class Parts:
     memory: "ObstacleMemory | None" = None  # None: the per-frame BEV (the paper)
     local_planner: "MPPIPlanner | None" = None  # None: the policy drives; else a classical planner
     sensors: "Sensors | None" = None  # None: ideal sensors (conf/sensors/ideal.yaml)
-    localizer: Any = None  # None: dead reckoning (the paper); else a MapLocalizer (conf/localizer/map.yaml)
+    localizer: "Localizer | None" = None  # None: dead reckoning (the paper); else a MapLocalizer (conf/localizer/map.yaml)
 
     def scene(self, path_index: int, episode_seed: int = 0) -> "Scene":
         """:func:`odg.eval.episode.prepare_scene` with these parts (the caller closes its world)."""

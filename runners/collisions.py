@@ -78,7 +78,7 @@ def main(argv=None) -> int:
     ap.add_argument("--env-prefix", default="", help="only envs whose name starts with this")
     args = ap.parse_args(argv)
     with user_errors():
-        from odg.analysis.results import load_sweep_records
+        from odg.analysis.results import load_sweep_records, report_dir
         from odg.errors import OdgError
 
         records = [r for r in load_sweep_records(args.sweep_dir) if str(r["env"]).startswith(args.env_prefix)]
@@ -87,8 +87,7 @@ def main(argv=None) -> int:
         if not any(r.get("log", {}).get("direction") for r in records) and any(r.get("contacts") for r in records):
             raise OdgError(f"{args.sweep_dir}: records carry no per-step log (an archive?); run on the sweep dir")
         text, cases = summary_markdown(records)
-        out = args.out or (args.sweep_dir if args.sweep_dir.is_dir() else args.sweep_dir.parent)
-        out.mkdir(parents=True, exist_ok=True)
+        out = report_dir(args.sweep_dir, args.out)
         (out / "collisions.md").write_text(text)
         (out / "collision_causes.json").write_text(json.dumps([c.to_dict() for c in cases], indent=1))
         print(text)

@@ -68,15 +68,14 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=None)
     a = ap.parse_args(argv)
     with user_errors():
-        from odg.analysis.results import load_sweep_records
+        from odg.analysis.results import load_sweep_records, report_dir
         from odg.errors import OdgError
 
         records = load_sweep_records(a.records)
         if not any(r.get("moving_obstacles") for r in records):
             raise OdgError(f"{a.records}: no episode with moving obstacles (an env like randobs_dynamic)")
         text = summary_markdown(records)
-        out = a.out or (a.records if a.records.is_dir() else a.records.parent)
-        out.mkdir(parents=True, exist_ok=True)
+        out = report_dir(a.records, a.out)
         (out / "mover_contacts.md").write_text(text)
         print(text)
         print(f"[mover_contacts] {len(records)} records -> {out / 'mover_contacts.md'}")

@@ -92,16 +92,17 @@ class Aggregate:
     ideal: tuple[str, ...] = ()  # results folders whose archives go in as ``--ideal`` (robustness_figure)
     also: tuple[str, ...] = ()  # results folders whose archives go in as ``--with`` (variant_table)
 
-    def _ideal(self, root: str) -> list[str]:
+    def _inputs(self, root: str) -> list[str]:
+        """The ``--ideal`` and ``--with`` archives, under ``root``."""
         return ([a for f in self.ideal for a in ("--ideal", f"{root}/{f}/{ARCHIVE}")]
                 + [a for f in self.also for a in ("--with", f"{root}/{f}/{ARCHIVE}")])
 
     def argv(self, out: Path) -> list[str]:
-        return [str(RESULTS / self.folder / ARCHIVE), "--out", str(out), *self.extra, *self._ideal(str(RESULTS))]
+        return [str(RESULTS / self.folder / ARCHIVE), "--out", str(out), *self.extra, *self._inputs(str(RESULTS))]
 
     def command(self) -> str:
         return " ".join([f"python runners/{self.script}.py docs/results/{self.folder}/{ARCHIVE}",
-                         f"--out docs/results/{self.folder}", *self.extra, *self._ideal("docs/results")])
+                         f"--out docs/results/{self.folder}", *self.extra, *self._inputs("docs/results")])
 
 
 GEO = ("--reference", "odg_plus_geo")

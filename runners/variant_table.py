@@ -31,7 +31,7 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=None)
     a = ap.parse_args(argv)
     with user_errors():
-        from odg.analysis.results import load_sweep_records
+        from odg.analysis.results import load_sweep_records, report_dir
         from odg.analysis.variant_table import variant_markdown, variant_rows
 
         records = [r for p in (a.records, *a.also) for r in load_sweep_records(p)]
@@ -44,8 +44,7 @@ def main(argv=None) -> int:
             count = Counter((r["method"], r["env"], r["sensors"]) for r in rows)
             rows = [r for r in rows if count[(r["method"], r["env"], r["sensors"])] > 1]
         md = variant_markdown(rows)
-        out = a.out or (a.records.parent if a.records.is_file() else a.records)
-        out.mkdir(parents=True, exist_ok=True)
+        out = report_dir(a.records, a.out)
         (out / "variant_table.md").write_text(md)
         print(md)
         print(f"[variant_table] {out / 'variant_table.md'}")

@@ -8,10 +8,15 @@ from odg.analysis.variant_table import config_value, sensors_setting, variant_ma
 
 
 def _rec(env, path, seed, success, loc=None, levels=None, scale=1.0, err=0.0):
-    cfg = {"localizer": loc or None, "sensors": {"_target_": "odg.sensors.Sensors", "scale": scale}}
-    return {"method": "m", "env": env, "path": path, "seed": seed, "success": success, "collided": False, "spl": 1.0 * success,
-            "config": cfg, "sensors": {"levels": levels} if levels else None,
-            "trajectory": [[0, 0, 0], [1, 0, 0]], "odometry": [[0, 0, 0], [1 + err, 0, 0]]}
+    """A record as run.py writes one: the erring factors in the config's sensors group and the
+    record's ``sensors`` block (absent with ideal sensors)."""
+    cfg = {"localizer": loc or None, "sensors": {"_target_": "odg.sensors.Sensors", "scale": scale, **(levels or {})}}
+    rec = {"method": "m", "env": env, "path": path, "seed": seed, "success": success, "collided": False, "spl": 1.0 * success,
+           "config": cfg,
+           "trajectory": [[0, 0, 0], [1, 0, 0]], "odometry": [[0, 0, 0], [1 + err, 0, 0]]}
+    if levels:
+        rec["sensors"] = {"levels": levels}
+    return rec
 
 
 def test_rows_pair_each_variant_with_the_reference_over_the_same_episodes():

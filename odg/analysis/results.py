@@ -166,6 +166,15 @@ def read_results_csv(path: str | Path) -> pd.DataFrame:
     return sort_frame(df)
 
 
+def report_dir(records: str | Path, out: str | Path | None = None) -> Path:
+    """Where a runner writes what it made of ``records`` (a sweep dir or its archive): ``out``,
+    else the sweep dir itself or the archive's folder; made if missing."""
+    records = Path(records)
+    d = Path(out) if out is not None else (records.parent if records.is_file() else records)
+    d.mkdir(parents=True, exist_ok=True)
+    return d
+
+
 def load_sweep_records(sweep_dir: str | Path) -> list[dict]:
     """Complete records of a sweep for the runners, from a sweep directory or its archive file
     (``records.jsonl.gz``, :func:`odg.analysis.archive.load_archive`): skipped files reported on

@@ -2,7 +2,7 @@
 
 Records are grouped by method, env family (``procgen_val_3``: ``procgen_val``), the values of config keys (dotted paths into a record's ``config``, e.g.
 ``localizer.max_dist_m``; a group absent from the config reads ``none``) and by the sensors that
-erred (the record's ``sensors.levels``; ``ideal`` without). Each row gives SR and CR with
+erred (the robustness sweep's factor and level; ``ideal`` without). Each row gives SR and CR with
 percentile-bootstrap 95 % CIs over layouts (:func:`odg.analysis.stats.cluster_bootstrap`; over
 the (layout, path) scenes for a family of one layout, as randobs), SPL,
 the pose error at the end (the odometry's distance from the true pose, median and largest), and,
@@ -33,13 +33,12 @@ def config_value(record: dict, key: str):
 
 
 def sensors_setting(record: dict) -> str:
-    """``ideal``, ``realistic`` (every factor) or the factors that erred, with their scale."""
-    levels = [k for k, v in ((record.get("sensors") or {}).get("levels") or {}).items() if v]
-    if not levels:
-        return "ideal"
-    name = "realistic" if len(levels) >= 4 else "+".join(levels)
-    scale = ((record.get("config") or {}).get("sensors") or {}).get("scale", 1.0)
-    return name if float(scale) == 1.0 else f"{name} x{float(scale):g}"
+    """``ideal``, ``realistic`` (every factor) or the one factor that erred, with its scale
+    (:func:`odg.analysis.robustness_sweep.factor_and_level`)."""
+    from odg.analysis.robustness_sweep import factor_and_level
+
+    name, scale = factor_and_level(record)
+    return name if name == "ideal" or scale == 1.0 else f"{name} x{scale:g}"
 
 
 def end_pose_error(record: dict) -> float:

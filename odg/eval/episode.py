@@ -309,7 +309,7 @@ def run_episode(
         if localizer.active:  # beyond the paper: the pose matched against M (odg/mapping/map_localization.py)
             with clock("localize"):
                 fixed = localizer.correct(frame.depth, pose, t)
-            log["localized"].append(None if fixed is None else np.round(localizer.events[-1].delta, 4).tolist())
+            log["localized"].append(None if fixed is None else list(localizer.events[-1].delta))  # rounded to 0.1 mm
             if fixed is not None:
                 odo.pose = fixed
                 pose = odo.pose

@@ -91,16 +91,24 @@ def scan_points(x: np.ndarray, y: np.ndarray, keep: np.ndarray, *, cell_m: float
     return (cells + 0.5) * cell_m
 
 
+def ringed(field: np.ndarray) -> np.ndarray:
+    """``field`` with a ring of zeros around it, what :func:`field_values` and
+    :func:`match_scores` look up: every index clipped into the ring reads 0 (off M), so a lookup
+    is one gather, with no mask."""
+    return np.pad(np.asarray(field, dtype=np.float32), 1)
+
+
 def field_values(field: np.ndarray, grid: OccupancyGrid, points: np.ndarray, pose) -> np.ndarray:
-    """The field at each body-frame point (N, 2) seen from ``pose`` (0 off M)."""
+    """The :func:`ringed` field at each body-frame point (N, 2) seen from ``pose`` (0 off M)."""
     c, s = math.cos(float(pose[2])), math.sin(float(pose[2]))
-    return _values(field, grid, float(pose[0]) + c * points[:, 0] - s * points[:, 1],
-                   float(pose[1]) + s * points[:, 0] + c * points[:, 1])
+    wx = float(pose[0]) + c * points[:, 0] - s * points[:, 1]
+    wy = float(pose[1]) + s * points[:, 0] + c * points[:, 1]
+    return _cells(field, (wx - grid.origin_xy[0]) / grid.resolution, (wy - grid.origin_xy[1]) / grid.resolution)
 
 
 def match_scores(field: np.ndarray, grid: OccupancyGrid, points: np.ndarray, pose,
                  offsets_xy: np.ndarray, dyaws: np.ndarray) -> np.ndarray:
-    """Mean field value of the body-frame ``points`` (N, 2) at every candidate pose
+    """Mean :func:`ringed` field value of the body-frame ``points`` (N, 2) at every candidate pose
     ``(pose.x + dx, pose.y + dy, pose.yaw + dyaw)``: (len(dyaws), len(offsets_xy))."""
     yaw = float(pose[2]) + np.asarray(dyaws, dtype=np.float64)
     c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
@@ -112,20 +120,12 @@ def match_scores(field: np.ndarray, grid: OccupancyGrid, points: np.ndarray, pos
     return _cells(field, rx[:, None, :] + ox[None, :, None], ry[:, None, :] + oy[None, :, None]).mean(axis=-1)
 
 
-def _values(field: np.ndarray, grid: OccupancyGrid, wx: np.ndarray, wy: np.ndarray) -> np.ndarray:
-    """``field`` at world points (any shape); 0 off M."""
-    return _cells(field, (wx - grid.origin_xy[0]) / grid.resolution, (wy - grid.origin_xy[1]) / grid.resolution)
-
-
-def _cells(field: np.ndarray, cx: np.ndarray, cy: np.ndarray) -> np.ndarray:
-    """``field`` at continuous cell coordinates (any shape); 0 off M (a ring of zeros around the
-    field takes every index clipped to it: no mask, one gather)."""
-    rows, cols = field.shape
-    padded = np.zeros((rows + 2, cols + 2), np.float32)
-    padded[1:-1, 1:-1] = field
-    col = np.clip(np.floor(cx) + 1, 0, cols + 1).astype(np.int32)
-    row = np.clip(np.floor(cy) + 1, 0, rows + 1).astype(np.int32)
-    return np.take(padded, row * np.int32(cols + 2) + col)
+def _cells(ringed_field: np.ndarray, cx: np.ndarray, cy: np.ndarray) -> np.ndarray:
+    """A :func:`ringed` field at continuous cell coordinates of M (any shape)."""
+    rows, cols = ringed_field.shape
+    col = np.clip(np.floor(cx) + 1, 0, cols - 1).astype(np.int32)
+    row = np.clip(np.floor(cy) + 1, 0, rows - 1).astype(np.int32)
+    return np.take(ringed_field, row * np.int32(cols) + col)
 
 
 def _axis(half: float, step: float) -> np.ndarray:
@@ -152,7 +152,7 @@ class DeadReckoning:
     """No correction: the pose is the odometry's (the paper, §3.3.1)."""
 
     active = False
-    events: tuple = ()
+    events: list = []  # never appended to: nothing is corrected
 
     def reset(self, start_pose, grid: OccupancyGrid | None = None) -> None:
         pass
@@ -195,12 +195,12 @@ class MapLocalizer:
         self.confirm_m = None if confirm_m is None else float(confirm_m)
         self._proposed: np.ndarray | None = None
         self._grid: OccupancyGrid | None = None
-        self._field: np.ndarray | None = None
+        self._field: np.ndarray | None = None  # M's edge_field, ringed
         self.events: list[Correction] = []
 
     def reset(self, start_pose, grid: OccupancyGrid | None = None) -> None:
         self._grid = grid
-        self._field = None if grid is None else edge_field(grid, self.sigma_m)
+        self._field = None if grid is None else ringed(edge_field(grid, self.sigma_m))
         self._cycle = 0
         self._proposed = None
         self.events = []
