@@ -24,7 +24,13 @@ PD controller, which tracks a *waypoint* (waypoint ``waypoint_index`` of one sam
   robot at its speed then crosses ahead of it, into the view, where the tracker finds them;
 * ``look_around``: the robot first turns once on the spot (one full turn at ``max_w``) before it
   drives, so the memory and the tracker hold what stands beside and behind the start, which the
-  70° view does not show (a person beside the start walks into the robot's flank otherwise).
+  70° view does not show (a person beside the start walks into the robot's flank otherwise);
+* ``compensate_latency``: the drive runs the last command for its latency ``h`` before a new one
+  takes effect (``sensors.actuation.latency_periods``), so the waypoint is re-expressed in the
+  body frame the robot will have then (the last command's arc over ``h``) before the PD law and
+  the turn rule read it: a Smith predictor with the robot's measured latency. Without it a turn on
+  the spot at ``max_w`` overshoots by ``max_w * h`` (14° at 1.9 rad/s and 125 ms) each time it
+  stops, and a robot lining up with a narrow gap turns past it.
 """
 
 from __future__ import annotations
@@ -51,6 +57,7 @@ class Execution:
     caution_deg: float = 110.0
     caution_min_cells: int = 3
     look_around: bool = False
+    compensate_latency: bool = False
 
     def __post_init__(self):
         if self.sample not in SAMPLE_RULES:
@@ -94,14 +101,32 @@ class Execution:
         return int(np.argmax(cos))
 
     def waypoint(self, positions_m: np.ndarray, direction: np.ndarray, deviated: bool,
-                 waypoint_index: int) -> tuple[int, np.ndarray, bool]:
-        """(executed sample, body-frame waypoint for the PD law, turn in place?)."""
+                 waypoint_index: int, ahead: tuple[float, float, float] = (0.0, 0.0, 0.0)
+                 ) -> tuple[int, np.ndarray, bool]:
+        """(executed sample, body-frame waypoint for the PD law, turn in place?). ``ahead = (v0,
+        w0, h)``: the command in flight and the drive's latency (used by ``compensate_latency``)."""
         k = self.choose(positions_m, direction, waypoint_index)
         wp = np.asarray(positions_m[k, waypoint_index], dtype=np.float64)
         if self.heading == "selected" and deviated:
             d = np.asarray(direction, dtype=np.float64)
             wp = float(np.hypot(*wp)) * d / max(float(np.hypot(*d)), 1e-12)
+        if self.compensate_latency and ahead[2] > 0:
+            wp = body_ahead(wp, *ahead)
         turn = (self.turn_in_place_deg is not None
                 and abs(math.degrees(math.atan2(wp[1], wp[0]))) > self.turn_in_place_deg)
         return k, wp, bool(turn)
 
+
+
+def body_ahead(xy, v: float, w: float, h: float) -> np.ndarray:
+    """Body-frame point ``xy`` as seen from the pose the robot reaches after driving (v, w) for
+    ``h`` seconds (the arc of a unicycle)."""
+    dth = w * h
+    if abs(dth) < 1e-9:
+        dx, dy = v * h, 0.0
+    else:
+        r = v / w
+        dx, dy = r * math.sin(dth), r * (1.0 - math.cos(dth))
+    px, py = float(xy[0]) - dx, float(xy[1]) - dy
+    c, s = math.cos(dth), math.sin(dth)
+    return np.array([c * px + s * py, -s * px + c * py])
