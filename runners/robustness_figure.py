@@ -7,7 +7,9 @@
 Writes ``robustness.png`` (SR and CR against the level of each factor, one line per method, 95 %
 CIs over layouts; odg/analysis/robustness_sweep.py), ``robustness.md`` and ``robustness.csv``
 into ``--out`` (default: the sweep dir, or the archive's folder). ``--ideal`` (repeatable): the
-ideal-sensor records of the same episodes, level 0 of every curve.
+ideal-sensor records of the same episodes, level 0 of every curve. ``--with`` (repeatable): more
+erring-sensor records (e.g. the all-factor runs of the same episodes beside a one-factor sweep).
+``--by-factor``: the causes per factor, level and method, and a table of the successes per path.
 """
 
 from __future__ import annotations
@@ -25,6 +27,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("sweep_dir", type=Path, help="sweep dir, or its records.jsonl.gz archive")
     ap.add_argument("--ideal", type=Path, action="append", default=[], help="ideal-sensor sweep dir or archive (level 0)")
+    ap.add_argument("--with", dest="also", type=Path, action="append", default=[],
+                    help="more erring-sensor records (sweep dir or archive)")
+    ap.add_argument("--by-factor", action="store_true", help="causes per factor and level; successes per path")
     ap.add_argument("--methods", default=None, help="comma-separated methods to keep (default: all)")
     ap.add_argument("--env", default=None, help="keep the episodes of this env only (e.g. randobs)")
     ap.add_argument("--out", type=Path, default=None)
@@ -33,16 +38,24 @@ def main(argv=None) -> int:
     out_dir = a.out or (a.sweep_dir.parent if from_archive else a.sweep_dir)
     with user_errors():
         from odg.analysis.results import load_sweep_records
-        from odg.analysis.robustness_sweep import aggregate, cause_table, figure, level_table
+        from odg.analysis.robustness_sweep import aggregate, cause_table, figure, level_table, path_table
 
         keep = set(a.methods.split(",")) if a.methods else None
         pick = (lambda rs: [r for r in rs if (keep is None or r.get("method") in keep)
                             and (a.env is None or r.get("env") == a.env)])
         ideal = [r for p in a.ideal for r in pick(load_sweep_records(p))]
-        agg = aggregate(pick(load_sweep_records(a.sweep_dir)), ideal)
+        records = pick(load_sweep_records(a.sweep_dir)) + [r for p in a.also for r in pick(load_sweep_records(p))]
+        agg = aggregate(records, ideal)
         out_dir.mkdir(parents=True, exist_ok=True)
         agg.to_csv(out_dir / "robustness.csv", index=False)
-        causes = cause_table(pick(load_sweep_records(a.sweep_dir)))
+        causes = cause_table(records, by_factor=a.by_factor)
+        if a.by_factor:
+            key = (lambda r: (r.get("method"), r.get("env"), r.get("path"), r.get("seed")))
+            ran, level0 = {key(r) for r in records}, {}
+            for r in ideal:  # the first record of each episode, as aggregate() takes it
+                if key(r) in ran:
+                    level0.setdefault(key(r), r)
+            causes += "\n\nSuccesses per path:\n\n" + path_table(list(level0.values()) + records)
         (out_dir / "robustness.md").write_text(level_table(agg) + "\n\nWhy the erring-sensor episodes ended "
                                                "(odg/analysis/robustness_sweep.py::failure_cause):\n\n" + causes + "\n")
         name = a.sweep_dir.parent.name if from_archive else a.sweep_dir.name

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from odg.analysis.robustness_sweep import aggregate, cause_table, factor_and_level, failure_cause, figure
+from odg.analysis.robustness_sweep import aggregate, cause_table, factor_and_level, failure_cause, figure, path_table
 from odg.errors import OdgError
 
 
@@ -49,3 +49,17 @@ def test_level_zero_is_the_same_episodes_and_the_first_ideal_archive_wins():
     later = [_rec("mppi", p, True) for p in (1, 2)]  # the same episodes from a second archive
     zero = aggregate(noisy, first + later).set_index("level").loc[0.0]
     assert zero["n"] == 2 and zero["SR"] == 0.5
+
+
+def test_causes_per_factor_and_successes_per_path():
+    recs = ([_rec("odg_people", p, p == 1, sensors=["actuation"], stopped=p == 2) for p in (1, 2, 3)]
+            + [_rec("odg_people", p, True, sensors=["onboard"]) for p in (1, 2)]
+            + [_rec("odg_people", p, True) for p in (1, 2, 3)])
+    causes = cause_table(recs, by_factor=True).splitlines()
+    assert causes[0].startswith("| factor | level | method | n | success |")
+    assert [c.split(" | ")[0] for c in causes[2:]] == ["| ideal", "| onboard", "| actuation"]  # FACTORS' order
+    assert "| actuation | 1 | odg_people | 3 | 1 (0 touched) | 0 | 1 (0 touched) | 1 (0 touched) |" in causes
+    paths = path_table(recs)
+    assert "| actuation | 1 | odg_people | 1 of 1 | 0 of 1 | 0 of 1 |" in paths
+    assert "| onboard | 1 | odg_people | 1 of 1 | 1 of 1 |  |" in paths  # path 3 not run
+    assert cause_table(recs).splitlines()[2] == "| odg_people | 8 | 6 (0 touched) | 0 | 1 (0 touched) | 1 (0 touched) |"

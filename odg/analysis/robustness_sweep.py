@@ -141,17 +141,48 @@ def failure_cause(record: dict) -> str:
     return "time-out"
 
 
-def cause_table(records: list[dict]) -> str:
-    """Markdown: per method, the episodes of each cause (:func:`failure_cause`), and how many of
-    them touched something."""
+def cause_table(records: list[dict], by_factor: bool = False) -> str:
+    """Markdown: per method (``by_factor``: per factor, level and method), the episodes of each
+    cause (:func:`failure_cause`), and how many of them touched something."""
     by: dict = defaultdict(lambda: defaultdict(lambda: [0, 0]))
     for r in records:
-        cell = by[r.get("method")][failure_cause(r)]
+        cell = by[_row(r, by_factor)][failure_cause(r)]
         cell[0] += 1
         cell[1] += int(bool(r.get("collided")))
-    lines = ["| method | n | " + " | ".join(CAUSES) + " |", "|---|---:|" + "---:|" * len(CAUSES)]
-    for m in ordered_methods(list(by)):
-        n = sum(v[0] for v in by[m].values())
-        cells = [f"{by[m][c][0]} ({by[m][c][1]} touched)" if by[m][c][0] else "0" for c in CAUSES]
-        lines.append(f"| {m} | {n} | " + " | ".join(cells) + " |")
+    head = "| factor | level | method | n | " if by_factor else "| method | n | "
+    lines = [head + " | ".join(CAUSES) + " |", "|---" * (3 if by_factor else 1) + "|---:|" + "---:|" * len(CAUSES)]
+    for row in _ordered_rows(by):
+        n = sum(v[0] for v in by[row].values())
+        cells = [f"{by[row][c][0]} ({by[row][c][1]} touched)" if by[row][c][0] else "0" for c in CAUSES]
+        lines.append("| " + " | ".join(map(str, row)) + f" | {n} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
+
+
+def path_table(records: list[dict]) -> str:
+    """Markdown: per factor, level and method, the successes on each path (of the episodes run)."""
+    by: dict = defaultdict(lambda: defaultdict(lambda: [0, 0]))
+    for r in records:
+        cell = by[_row(r, True)][int(r.get("path"))]
+        cell[0] += int(bool(r.get("success")))
+        cell[1] += 1
+    paths = sorted({p for v in by.values() for p in v})
+    lines = ["| factor | level | method | " + " | ".join(f"path {p}" for p in paths) + " |",
+             "|---|---|---|" + "---:|" * len(paths)]
+    for row in _ordered_rows(by):
+        cells = [f"{by[row][p][0]} of {by[row][p][1]}" if by[row][p][1] else "" for p in paths]
+        lines.append("| " + " | ".join(map(str, row)) + " | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def _row(record: dict, by_factor: bool) -> tuple:
+    if not by_factor:
+        return (record.get("method"),)
+    f, k = factor_and_level(record)
+    return f, f"{k:g}", record.get("method")
+
+
+def _ordered_rows(by: dict) -> list[tuple]:
+    """Rows in the aggregate's order: factor (FACTORS, then realistic), level, method."""
+    rank = {m: i for i, m in enumerate(ordered_methods([row[-1] for row in by]))}
+    frank = {f: i for i, f in enumerate(("ideal",) + FACTORS + ("realistic",))}
+    return sorted(by, key=lambda row: ((frank.get(row[0], 99), float(row[1])) if len(row) == 3 else ()) + (rank[row[-1]],))
