@@ -204,6 +204,10 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Aggregate("localizer", "variant_table", ("variant_table.md",),  # beside the same episodes' dead-reckoning runs
               extra=("--key", "localizer._target_", "--methods", "odg_plus_geo,odg_people", "--compared-only"),
               also=("randobs_realistic", "procgen_realistic", "realistic_people", "robustness")),
+    Aggregate("sensor_factors", "robustness_figure", ("robustness.csv", "robustness.md"),  # one factor at a time, randobs
+              extra=("--env", "randobs", "--methods", "odg_people,odg_safe", "--by-factor"),
+              ideal=("people_randobs", "randobs_safe"), also=("realistic_people", "randobs_realistic")),
+    Aggregate("latency_val", "variant_table", ("variant_table.md",), extra=("--key", "execution.compensate_latency")),
     Tables("numerics/default_epyc_avx2"),
     Tables("numerics/portable_epyc_avx2"),
     Tables("numerics/default_epyc_zen3"),

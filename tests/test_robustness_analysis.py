@@ -23,6 +23,12 @@ def test_factor_level_and_cause_of_a_record():
     assert factor_and_level(_rec("mppi", 1, True)) == ("ideal", 0.0)
     assert factor_and_level(_rec("mppi", 1, True, sensors=["onboard"], scale=2.0)) == ("onboard", 2.0)
     assert factor_and_level(_rec("mppi", 1, True, sensors=["onboard", "actuation"])) == ("realistic", 1.0)
+    drive = _rec("mppi", 1, True, sensors=["actuation"])
+    parts = {"latency_periods": 0.5, "speed_error_std": 0.05, "turn_error_std": 0.05}
+    for zero, name in (((), "actuation"), (("latency_periods",), "actuation: slip"),
+                       (("speed_error_std", "turn_error_std"), "actuation: latency")):
+        drive["config"]["sensors"]["actuation"] = {**parts, **{k: 0.0 for k in zero}}
+        assert factor_and_level(drive) == (name, 1.0)
     assert failure_cause(_rec("mppi", 1, True)) == "success"
     assert failure_cause(_rec("mppi", 1, False, failure={"stage": "map"})) == "no path on the sensed map"
     assert failure_cause(_rec("mppi", 1, False, stopped=True)) == "stopped short of the goal"

@@ -4,7 +4,8 @@
 A record's factor is the sensors group's one erring part (``onboard``, ``overhead``,
 ``calibration``, ``actuation``; ``realistic`` when several err, ``ideal`` when none: no
 ``sensors`` key in its record); its level is ``sensors.scale`` (0 for ideal records, which join
-every factor's curve). Each (factor, method, level) cell: SR and CR with 95 % bootstrap CIs over
+every factor's curve). A factor run with only one of its parts (:data:`PARTS`; e.g. the drive's
+latency without its slip) is named ``factor: part``. Each (factor, method, level) cell: SR and CR with 95 % bootstrap CIs over
 the unit of replication (:func:`odg.analysis.stats.cluster_labels`: the generated layout, or the
 (env, path) scene), and the share of episodes whose sensed map had no path (``failure.stage ==
 "map"``), the stage that erred.
@@ -26,6 +27,8 @@ from odg.labels import METHOD_TEXT, ordered_methods
 from odg.render.trajectories import METHOD_COLORS, method_color
 
 FACTORS = ("onboard", "overhead", "calibration", "actuation")
+#: a factor's parts, each its config keys: a run with one part alone is its own factor
+PARTS = {"actuation": {"latency": ("latency_periods",), "slip": ("speed_error_std", "turn_error_std")}}
 CAUSES = ("success", "no path on the sensed map", "stopped short of the goal", "time-out")
 AGG_COLUMNS = ("factor", "method", "level", "n", "clusters", "SR", "SR_lo", "SR_hi", "CR", "CR_lo", "CR_hi",
                "no_path")
@@ -37,7 +40,16 @@ def factor_and_level(record: dict) -> tuple[str, float]:
     erring = [f for f in FACTORS if s.get(f)]
     if "sensors" not in record or not erring:
         return "ideal", 0.0
-    return (erring[0] if len(erring) == 1 else "realistic"), float(s.get("scale", 1.0))
+    name = erring[0] if len(erring) == 1 else "realistic"
+    if name in PARTS:
+        on = [part for part, keys in PARTS[name].items() if any(s[name].get(k) for k in keys)]
+        name = f"{name}: {on[0]}" if len(on) == 1 else name
+    return name, float(s.get("scale", 1.0))
+
+
+def _factor_order() -> tuple[str, ...]:
+    """ideal, each factor followed by its parts, realistic."""
+    return ("ideal", *[g for f in FACTORS for g in (f, *(f"{f}: {p}" for p in PARTS.get(f, {})))], "realistic")
 
 
 def aggregate(records: list[dict], ideal: list[dict] | None = None) -> pd.DataFrame:
@@ -73,7 +85,7 @@ def aggregate(records: list[dict], ideal: list[dict] | None = None) -> pd.DataFr
                      "SR_lo": sr.lo, "SR_hi": sr.hi, "CR": cr.mean, "CR_lo": cr.lo, "CR_hi": cr.hi, "no_path": no_path})
     agg = pd.DataFrame(rows, columns=list(AGG_COLUMNS))
     rank = {m: i for i, m in enumerate(ordered_methods(agg.method))}
-    frank = {f: i for i, f in enumerate(FACTORS + ("realistic",))}
+    frank = {f: i for i, f in enumerate(_factor_order())}
     return (agg.assign(_f=agg.factor.map(frank), _r=agg.method.map(rank))
             .sort_values(["_f", "_r", "level"]).drop(columns=["_f", "_r"]).reset_index(drop=True))
 
@@ -81,7 +93,7 @@ def aggregate(records: list[dict], ideal: list[dict] | None = None) -> pd.DataFr
 def figure(agg: pd.DataFrame, title: str = "Sensor error") -> Figure:
     """SR (top row) and CR (bottom row) against the level of each factor (columns), per method,
     mean with its 95 % CI."""
-    factors = [f for f in FACTORS + ("realistic",) if f in set(agg.factor)]
+    factors = [f for f in _factor_order()[1:] if f in set(agg.factor)]
     fig = Figure(figsize=(max(6.5, 3.4 * len(factors) + 1.0), 6.2))
     FigureCanvasAgg(fig)
     methods = ordered_methods(agg.method)
@@ -184,5 +196,5 @@ def _row(record: dict, by_factor: bool) -> tuple:
 def _ordered_rows(by: dict) -> list[tuple]:
     """Rows in the aggregate's order: factor (FACTORS, then realistic), level, method."""
     rank = {m: i for i, m in enumerate(ordered_methods([row[-1] for row in by]))}
-    frank = {f: i for i, f in enumerate(("ideal",) + FACTORS + ("realistic",))}
+    frank = {f: i for i, f in enumerate(_factor_order())}
     return sorted(by, key=lambda row: ((frank.get(row[0], 99), float(row[1])) if len(row) == 3 else ()) + (rank[row[-1]],))
