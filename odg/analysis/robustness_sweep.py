@@ -5,9 +5,10 @@ A record's factor is the sensors group's one erring part (``onboard``, ``overhea
 ``calibration``, ``actuation``; ``realistic`` when several err, ``ideal`` when none: no
 ``sensors`` key in its record); its level is ``sensors.scale`` (0 for ideal records, which join
 every factor's curve). A factor run with only one of its parts (:data:`PARTS`; e.g. the drive's
-latency without its slip) is named ``factor: part``. Each (factor, method, level) cell: SR and CR with 95 % bootstrap CIs over
-the unit of replication (:func:`odg.analysis.stats.cluster_labels`: the generated layout, or the
-(env, path) scene), and the share of episodes whose sensed map had no path (``failure.stage ==
+latency without its slip) is named ``factor: part``. Each (factor, method, level) cell: SR and
+CR with 95 % bootstrap CIs over the unit of replication
+(:func:`odg.analysis.stats.cluster_labels`: the generated layout, or the (env, path) scene), and
+the share of episodes whose sensed map had no path (``failure.stage ==
 "map"``), the stage that erred.
 """
 

@@ -29,8 +29,8 @@ PD controller, which tracks a *waypoint* (waypoint ``waypoint_index`` of one sam
   takes effect (``sensors.actuation.latency_periods``), so the waypoint is re-expressed in the
   body frame the robot will have then (the last command's arc over ``h``) before the PD law and
   the turn rule read it: a Smith predictor with the robot's measured latency. Without it a turn on
-  the spot at ``max_w`` overshoots by ``max_w * h`` (14° at 1.9 rad/s and 125 ms) each time it
-  stops, and a robot lining up with a narrow gap turns past it.
+  the spot at ``max_w`` overshoots by up to ``max_w * h`` (14° at 1.9 rad/s and 125 ms) each time
+  it stops. Off in every method: on val it cost more goals than contacts (docs/sensors.md).
 """
 
 from __future__ import annotations
@@ -115,7 +115,6 @@ class Execution:
         turn = (self.turn_in_place_deg is not None
                 and abs(math.degrees(math.atan2(wp[1], wp[0]))) > self.turn_in_place_deg)
         return k, wp, bool(turn)
-
 
 
 def body_ahead(xy, v: float, w: float, h: float) -> np.ndarray:
