@@ -21,7 +21,7 @@ def _rec(env, path, seed, success, loc=None, levels=None, scale=1.0, err=0.0):
 
 def test_rows_pair_each_variant_with_the_reference_over_the_same_episodes():
     loc = {"_target_": "odg.mapping.map_localization.MapLocalizer", "max_dist_m": 0.3}
-    drive = {"actuation": {"speed_error_std": 0.1}, "onboard": None}
+    drive = {"actuation": {"latency_periods": 0.5, "speed_error_std": 0.1, "turn_error_std": 0.1}, "onboard": None}
     recs = [_rec(f"office_{i}", 1, 0, i < 5, levels=drive, scale=2) for i in range(8)]
     recs += [_rec(f"office_{i}", 1, 0, i < 7, loc=loc, levels=drive, scale=2, err=0.1 * i) for i in range(8)]
     recs += [_rec("office_0", 1, 0, True)]  # ideal sensors: a row of its own, no reference there
