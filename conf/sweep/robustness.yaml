@@ -9,6 +9,8 @@
 #   python runners/robustness_figure.py multirun/robustness      # SR and CR against each level, with CIs
 # Three methods alone at 1x and 2x (docs/results/robustness/; docs/sensors.md has the three commands):
 #   python run.py -m +sweep=robustness method=odg_plus_geo sensors.scale=1,2 hydra/launcher=joblib hydra.launcher.n_jobs=2   (and mppi, odg_full)
+# The 0.5x level, one method at a time (a single level needs choice()):
+#   python run.py -m +sweep=robustness method=<m> "sensors.scale=choice(0.5)" sweep_name=robustness_half_<m> hydra/launcher=joblib hydra.launcher.n_jobs=2
 sweep_name: robustness
 hydra:
   sweeper:
