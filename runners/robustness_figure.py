@@ -35,10 +35,9 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=None)
     a = ap.parse_args(argv)
     from_archive = a.sweep_dir.is_file()
-    out_dir = a.out or (a.sweep_dir.parent if from_archive else a.sweep_dir)
     with user_errors():
-        from odg.analysis.results import load_sweep_records
-        from odg.analysis.robustness_sweep import aggregate, cause_table, figure, level_table, path_table
+        from odg.analysis.results import load_sweep_records, report_dir
+        from odg.analysis.robustness_sweep import aggregate, cause_table, figure, level_table, level_zero, path_table
 
         keep = set(a.methods.split(",")) if a.methods else None
         pick = (lambda rs: [r for r in rs if (keep is None or r.get("method") in keep)
@@ -46,16 +45,11 @@ def main(argv=None) -> int:
         ideal = [r for p in a.ideal for r in pick(load_sweep_records(p))]
         records = pick(load_sweep_records(a.sweep_dir)) + [r for p in a.also for r in pick(load_sweep_records(p))]
         agg = aggregate(records, ideal)
-        out_dir.mkdir(parents=True, exist_ok=True)
+        out_dir = report_dir(a.sweep_dir, a.out)
         agg.to_csv(out_dir / "robustness.csv", index=False)
         causes = cause_table(records, by_factor=a.by_factor)
         if a.by_factor:
-            key = (lambda r: (r.get("method"), r.get("env"), r.get("path"), r.get("seed")))
-            ran, level0 = {key(r) for r in records}, {}
-            for r in ideal:  # the first record of each episode, as aggregate() takes it
-                if key(r) in ran:
-                    level0.setdefault(key(r), r)
-            causes += "\n\nSuccesses per path:\n\n" + path_table(list(level0.values()) + records)
+            causes += "\n\nSuccesses per path:\n\n" + path_table(level_zero(records, ideal) + records)
         (out_dir / "robustness.md").write_text(level_table(agg) + "\n\nWhy the erring-sensor episodes ended "
                                                "(odg/analysis/robustness_sweep.py::failure_cause):\n\n" + causes + "\n")
         name = a.sweep_dir.parent.name if from_archive else a.sweep_dir.name

@@ -53,6 +53,18 @@ def _factor_order() -> tuple[str, ...]:
     return ("ideal", *[g for f in FACTORS for g in (f, *(f"{f}: {p}" for p in PARTS.get(f, {})))], "realistic")
 
 
+def level_zero(records: list[dict], ideal: list[dict]) -> list[dict]:
+    """The ``ideal`` records of the episodes (method, env, path, seed) that ran with erring
+    sensors in ``records``, the first of each: an archive given first wins over a later one."""
+    key = (lambda r: (r.get("method"), r.get("env"), r.get("path"), r.get("seed")))
+    ran = {key(r) for r in records if factor_and_level(r)[0] != "ideal"}
+    matched: dict = {}
+    for r in ideal:
+        if key(r) in ran:
+            matched.setdefault(key(r), r)
+    return list(matched.values())
+
+
 def aggregate(records: list[dict], ideal: list[dict] | None = None) -> pd.DataFrame:
     """One row per (factor, method, level), columns :data:`AGG_COLUMNS`; ``ideal`` records (or
     the ideal ones among ``records``) are level 0 of every factor present. Of ``ideal`` only the
@@ -61,13 +73,7 @@ def aggregate(records: list[dict], ideal: list[dict] | None = None) -> pd.DataFr
     sample as every other level."""
     cells: dict = defaultdict(list)
     base: dict = defaultdict(list)
-    key = (lambda r: (r.get("method"), r.get("env"), r.get("path"), r.get("seed")))
-    ran = {key(r) for r in records if factor_and_level(r)[0] != "ideal"}
-    matched: dict = {}
-    for r in ideal or []:
-        if key(r) in ran:
-            matched.setdefault(key(r), r)
-    for r in list(records) + list(matched.values()):
+    for r in list(records) + level_zero(records, ideal or []):
         f, k = factor_and_level(r)
         (base[r.get("method")] if f == "ideal" else cells[(f, r.get("method"), k)]).append(r)
     if not cells:
