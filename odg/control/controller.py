@@ -42,7 +42,8 @@ class ControlInputs:
     rgb: np.ndarray  # newest onboard RGB frame
     bev: Any  # the perception stage's BEV, or None
     dt: float  # control period (s)
-    latency_s: float = 0.0  # the drive's command latency (s): a calibrated property of the robot, like dt
+    in_flight: tuple[float, float, float] = (0.0, 0.0, 0.0)  # (v, w, s): the last command, which the drive
+    # runs s more seconds before this one takes effect (s: its latency, a calibrated property of the robot, like dt)
 
 
 @dataclass
@@ -91,13 +92,11 @@ class GuidedPolicy:
         self.max_v, self.max_w, self.waypoint_index = float(max_v), float(max_w), int(waypoint_index)
         self._gen = torch.Generator().manual_seed(0)
         self._look: int | None = None  # steps of execution.look_around left (None: not started)
-        self._sent = (0.0, 0.0)  # the last command sent: it drives on for the latency
 
     def reset(self, seed: int) -> None:
         self._gen = torch.Generator().manual_seed(int(seed))
         self.policy.reset()
         self._look = None
-        self._sent = (0.0, 0.0)
 
     def act(self, inputs: ControlInputs, clock: "StageClock") -> Command:
         with clock("encode"):
@@ -109,8 +108,7 @@ class GuidedPolicy:
             out = self.policy.act(self._gen, g.bind(target) if g.active else None, g.guide_steps)  # Eq. 2-6
         with clock("control"):
             k, wp, turn = self.execution.waypoint(out.positions_m, target.direction, inputs.selection.deviated,
-                                                  self.waypoint_index,
-                                                  ahead=(*self._sent, inputs.latency_s))
+                                                  self.waypoint_index, ahead=inputs.in_flight)
             v, w = pd_control(wp, dt=inputs.dt, max_v=self.max_v, max_w=self.max_w)
             if turn:
                 v, w = 0.0, math.copysign(self.max_w, wp[1])
@@ -128,7 +126,6 @@ class GuidedPolicy:
                 if self._look > 0:  # the first turn on the spot: see beside and behind the start
                     self._look -= 1
                     v, w = 0.0, self.max_w
-        self._sent = (v, w)
         return Command(v, w, int(k), wp, out.positions_m, log=log)
 
 

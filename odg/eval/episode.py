@@ -324,7 +324,7 @@ def run_episode(
             new = replanner.observe(pose, grid, sel.fallback, t)
         if new is not None:
             tracker = ActiveWaypointTracker(new.points, new.breakpoints)
-        cmd = controller.act(ControlInputs(pose, active, d_hat, sel, frame.rgb, grid, dt, hold_s), clock)
+        cmd = controller.act(ControlInputs(pose, active, d_hat, sel, frame.rgb, grid, dt, (*last_cmd, hold_s)), clock)
         for key, value in cmd.log.items():
             log[key].append(value)
         with clock("physics"):
