@@ -139,3 +139,51 @@ def test_the_episode_loop_passes_the_active_waypoint_and_the_robot_goes_round_a_
         np.testing.assert_allclose(w / np.linalg.norm(w), d, atol=1e-9)
     assert res.metrics.success and not res.metrics.collided
     assert np.abs(res.trajectory[:, 1] - 1.0).max() > 0.3  # it left the straight line round the box
+
+
+# a gap ahead between two long blocks, 0.54 m wide: the 0.22 m inflation leaves the centre a
+# 0.10 m channel, narrower than the rails' 0.16 m
+GAP = [(0.3, 0.27, 1.0, 2.5), (0.3, -2.5, 1.0, -0.27)]
+
+
+def test_narrow_tier_takes_the_gap_the_rails_refuse():
+    pose = np.array([0.0, 0.0, 0.0])
+    b, wp = world_bev(GAP, pose), [2.5, 0.0]
+    rails = GeodesicSelector().select(b, [1.0, 0.0], waypoint=wp)
+    assert not rails.fallback and abs(rails.phi_deg) >= 30  # round a block, or back
+    narrow = GeodesicSelector(narrow_gain_m=0.3).select(b, [1.0, 0.0], waypoint=wp)
+    assert not narrow.fallback and narrow.phi_deg == 0.0 and narrow.admissible[36]
+    # rails at ±0.06 m do not fit the 0.10 m channel either: the narrow tier then changes nothing
+    half = GeodesicSelector(narrow_gain_m=0.3, narrow_rail_m=0.06).select(b, [1.0, 0.0], waypoint=wp)
+    assert half.phi_deg == rails.phi_deg
+
+
+def test_narrow_tier_changes_nothing_where_the_rails_are_clear():
+    pose = np.array([0.0, 0.0, 0.0])
+    for obstacles in ([], POCKET, [(0.9, -2.5, 1.1, 0.4)]):
+        b = world_bev(obstacles, pose)
+        a = GeodesicSelector().select(b, [1.0, 0.0], waypoint=[2.5, 0.0])
+        n = GeodesicSelector(narrow_gain_m=0.3).select(b, [1.0, 0.0], waypoint=[2.5, 0.0])
+        assert a.phi_deg == n.phi_deg and a.fallback == n.fallback
+
+
+def test_narrow_tier_rejects_bad_values():
+    with pytest.raises(ValueError):
+        GeodesicSelector(narrow_gain_m=-0.1)
+    with pytest.raises(ValueError):
+        GeodesicSelector(narrow_gain_m=0.3, narrow_rail_m=0.2)
+
+
+def test_narrow_selection_is_tracked_and_turned_to_first():
+    """A narrow-tier heading is tracked (deviated) and, with narrow_turn_deg, turned to on the spot."""
+    from odg.control.execution import Execution
+    pose = np.array([0.0, 0.0, 0.0])
+    s = GeodesicSelector(narrow_gain_m=0.3).select(world_bev(GAP, pose), [1.0, 0.0], waypoint=[2.5, 0.0])
+    assert s.narrow and s.deviated
+    ex = Execution(sample="aligned", heading="selected", turn_in_place_deg=45.0, narrow_turn_deg=10.0)
+    samples = np.array([[[0.1, 0.0], [0.2, 0.0], [0.3, 0.0]]])
+    off = np.array([np.cos(np.radians(20)), np.sin(np.radians(20))])  # 20° off the robot's heading
+    assert ex.waypoint(samples, off, True, 2, narrow=True)[2]
+    assert not ex.waypoint(samples, off, True, 2, narrow=False)[2]
+    assert not Execution(sample="aligned", heading="selected", turn_in_place_deg=45.0).waypoint(
+        samples, off, True, 2, narrow=True)[2]

@@ -107,8 +107,9 @@ class GuidedPolicy:
             g = self.guidance
             out = self.policy.act(self._gen, g.bind(target) if g.active else None, g.guide_steps)  # Eq. 2-6
         with clock("control"):
-            k, wp, turn = self.execution.waypoint(out.positions_m, target.direction, inputs.selection.deviated,
-                                                  self.waypoint_index, ahead=inputs.in_flight)
+            sel = inputs.selection
+            k, wp, turn = self.execution.waypoint(out.positions_m, target.direction, sel.deviated,
+                                                  self.waypoint_index, ahead=inputs.in_flight, narrow=sel.narrow)
             v, w = pd_control(wp, dt=inputs.dt, max_v=self.max_v, max_w=self.max_w)
             if turn:
                 v, w = 0.0, math.copysign(self.max_w, wp[1])

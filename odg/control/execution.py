@@ -14,6 +14,10 @@ PD controller, which tracks a *waypoint* (waypoint ``waypoint_index`` of one sam
   is tracked, so the policy's reactive shape is kept on a clear path;
 * ``turn_in_place_deg``: if set, a waypoint more than this many degrees off the robot's
   heading is turned towards on the spot (v = 0) before driving on;
+* ``narrow_turn_deg``: if set, a waypoint the selector's narrow tier chose (a gap the rails do not
+  fit; :mod:`odg.selection.geodesic`) more than this many degrees off the robot's heading is
+  turned towards on the spot first: the centre ray is then the path the robot drives, not an
+  arc that swings its body toward the gap's side;
 * ``yield_m``: if set, the robot waits (v = w = 0) while the selector finds no admissible heading
   and a tracked mover (:mod:`odg.mapping.mover_tracking`) is within this distance: it lets a
   person pass instead of taking Eq. 7's fallback ray past them;
@@ -51,6 +55,7 @@ class Execution:
     sample: str = "first"
     heading: str = "sample"
     turn_in_place_deg: float | None = None
+    narrow_turn_deg: float | None = None
     yield_m: float | None = None
     caution_v: float | None = None
     caution_m: float = 2.0
@@ -64,6 +69,8 @@ class Execution:
             raise OdgError(f"execution.sample must be one of {', '.join(SAMPLE_RULES)}, got {self.sample!r}")
         if self.heading not in HEADING_RULES:
             raise OdgError(f"execution.heading must be one of {', '.join(HEADING_RULES)}, got {self.heading!r}")
+        if self.narrow_turn_deg is not None and not 0 <= self.narrow_turn_deg <= 180:
+            raise OdgError(f"execution.narrow_turn_deg must be in [0, 180] (or null), got {self.narrow_turn_deg}")
         if self.yield_m is not None and not self.yield_m > 0:
             raise OdgError(f"execution.yield_m must be > 0 (or null), got {self.yield_m}")
         if self.caution_v is not None and not self.caution_v >= 0:
@@ -101,10 +108,11 @@ class Execution:
         return int(np.argmax(cos))
 
     def waypoint(self, positions_m: np.ndarray, direction: np.ndarray, deviated: bool,
-                 waypoint_index: int, ahead: tuple[float, float, float] = (0.0, 0.0, 0.0)
-                 ) -> tuple[int, np.ndarray, bool]:
+                 waypoint_index: int, ahead: tuple[float, float, float] = (0.0, 0.0, 0.0),
+                 narrow: bool = False) -> tuple[int, np.ndarray, bool]:
         """(executed sample, body-frame waypoint for the PD law, turn in place?). ``ahead = (v0,
-        w0, h)``: the command in flight and the drive's latency (used by ``compensate_latency``)."""
+        w0, h)``: the command in flight and the drive's latency (used by ``compensate_latency``);
+        ``narrow``: the selector's narrow tier chose ``direction`` (``narrow_turn_deg``)."""
         k = self.choose(positions_m, direction, waypoint_index)
         wp = np.asarray(positions_m[k, waypoint_index], dtype=np.float64)
         if self.heading == "selected" and deviated:
@@ -112,8 +120,8 @@ class Execution:
             wp = float(np.hypot(*wp)) * d / max(float(np.hypot(*d)), 1e-12)
         if self.compensate_latency and ahead[2] > 0:
             wp = body_ahead(wp, *ahead)
-        turn = (self.turn_in_place_deg is not None
-                and abs(math.degrees(math.atan2(wp[1], wp[0]))) > self.turn_in_place_deg)
+        limit = self.narrow_turn_deg if narrow and self.narrow_turn_deg is not None else self.turn_in_place_deg
+        turn = limit is not None and abs(math.degrees(math.atan2(wp[1], wp[0]))) > limit
         return k, wp, bool(turn)
 
 

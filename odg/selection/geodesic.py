@@ -30,6 +30,7 @@ heading has its rails clear. The BEV's obstacles are already inflated by the rob
 centre ray is the collision test and the rails are a margin for tracking error; in a gap about as
 wide as the inflated obstacles leave, no heading into it keeps both rails clear unless the robot
 is aligned with it to a few degrees, and the rails' rule sends the robot back the way it came.
+Such a selection has ``narrow=True``: the controller tracks it (``execution.narrow_turn_deg``).
 Without a waypoint (a caller that passes only d̂) it is Eq. 7 on the wider fan.
 """
 
@@ -112,7 +113,7 @@ class GeodesicSelector(TraversabilitySelector):
             if not np.isfinite(costs[j]) or wide[k] + self.narrow_gain < costs[j]:
                 self._prev = k
                 return replace(base, direction=u[k].copy(), phi_deg=float(self.phi_deg[k]), fallback=False,
-                               admissible=admissible | narrow_clear, costs=wide)
+                               admissible=admissible | narrow_clear, costs=wide, narrow=True)
         if p is not None and np.isfinite(costs[p]) and costs[p] <= costs[j] + self.switch_margin:
             j = p
         self._prev = j

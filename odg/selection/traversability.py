@@ -38,11 +38,13 @@ class Selection:
     costs: np.ndarray
     fallback: bool
     passthrough: bool = False  # made by the pass-through selector: d̂ unchanged, no fan probed
+    narrow: bool = False  # chosen by the geodesic selector's narrow tier (rails not clear; selection/geodesic.py)
 
     @property
     def deviated(self) -> bool:
-        """The selected heading is not d̂ itself (a deviation, or the fallback rule chose it)."""
-        return self.fallback or self.phi_deg != 0.0
+        """The selected heading is not d̂ itself (a deviation, or the fallback rule chose it), or a
+        narrow tier chose it (the controller then tracks it, not the policy's own waypoint)."""
+        return self.fallback or self.phi_deg != 0.0 or self.narrow
 
 
 def _unit(d_hat) -> np.ndarray:
