@@ -208,6 +208,8 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
               extra=("--env", "randobs", "--methods", "odg_people,odg_safe", "--by-factor"),
               ideal=("people_randobs", "randobs_safe"), also=("realistic_people", "randobs_realistic")),
     Aggregate("latency_val", "variant_table", ("variant_table.md",), extra=("--key", "execution.compensate_latency")),
+    Aggregate("narrow_val", "variant_table", ("variant_table.md",),
+              extra=("--key", "selector.narrow_gain_m", "--key", "execution.narrow_turn_deg")),
     Tables("numerics/default_epyc_avx2"),
     Tables("numerics/portable_epyc_avx2"),
     Tables("numerics/default_epyc_zen3"),

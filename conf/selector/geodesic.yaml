@@ -9,6 +9,9 @@
 #   rail_offset 0.15 (Eq. 7's): SR 0.95  CR 0.000  SPL 0.849   (the rails close gaps the robot fits)
 #   rail_offset 0.08          : SR 1.00  CR 0.050  SPL 0.927   <- shipped
 #   rail_offset 0.00          : SR 1.00  CR 0.083  SPL 0.954
+# narrow_gain_m (a heading with only its centre ray clear admitted where it saves this much; off,
+# so it is not set here) was tried on the val and corner val offices and not kept: SR 117 -> 119
+# of 120, CR 7 -> 9 (+sweep=narrow_val, narrow_val_turn; docs/sensors.md).
 _target_: odg.selection.geodesic.GeodesicSelector
 num_headings: 73          # 5-degree fan ...
 fan_deg: 180              # ... all round: turning back out of a pocket is a candidate
