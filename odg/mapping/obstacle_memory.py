@@ -36,7 +36,10 @@ seconds:
   from afar, then seen standing from closer, would lose the tall mark ``hidden_s`` after the far
   sighting; with ``tall_renew`` a cell still seen tall (within ``hidden_s``, no floor since) that
   this frame observes as an obstacle is tall again from now: the mark then lasts ``hidden_s``
-  past the last sighting of the obstacle, at any range.
+  past the last sighting of the obstacle, at any range. With ``hidden_max_m``, a connected group
+  of such cells whose bounding box has a diagonal longer than this is not a person: a wall or a
+  piece of furniture that a pose or calibration error has shifted off M's structure (under
+  realistic sensors the walls the robot passes show as hidden tall cells 0.3-0.5 m off M).
 
 The memory grid is a fixed square of ``size_m`` centred at the start pose (observations beyond
 it are dropped), at the BEV's resolution. Numpy, and OpenCV for the one dilation of M.
@@ -47,6 +50,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 
+import cv2
 import numpy as np
 
 from odg.mapping.bev import BEVGrid, three_state
@@ -57,7 +61,8 @@ from odg.mapping.mover_tracking import MoverTracker, Track
 class ObstacleMemory:
     def __init__(self, memory_s: float = 10.0, size_m: float = 30.0, margin: float = 0.05,
                  static_map: bool = False, movers: Mapping | MoverTracker | None = None,
-                 hidden: bool = False, hidden_s: float | None = None, tall_renew: bool = False) -> None:
+                 hidden: bool = False, hidden_s: float | None = None, tall_renew: bool = False,
+                 hidden_max_m: float | None = None) -> None:
         if not memory_s > 0 or not size_m > 0:
             raise ValueError(f"memory_s and size_m must be > 0, got {memory_s}, {size_m}")
         self.memory_s, self.size_m, self.margin = float(memory_s), float(size_m), float(margin)
@@ -66,6 +71,9 @@ class ObstacleMemory:
             raise ValueError(f"memory.hidden_s must be > 0 (or null), got {hidden_s}")
         self.hidden_s = self.memory_s if hidden_s is None else float(hidden_s)
         self.tall_renew = bool(tall_renew)
+        if hidden_max_m is not None and not hidden_max_m > 0:
+            raise ValueError(f"memory.hidden_max_m must be > 0 (or null), got {hidden_max_m}")
+        self.hidden_max_m = None if hidden_max_m is None else float(hidden_max_m)
         if movers is not None and not isinstance(movers, MoverTracker):
             movers = MoverTracker(**dict(movers))
         self.movers: MoverTracker | None = movers
@@ -156,7 +164,13 @@ class ObstacleMemory:
         M's walls and furniture (:meth:`_near_map`; all of them without a map)."""
         xy = np.stack([bx[cells], by[cells]], axis=-1)
         if self._static is not None and len(xy):
-            xy = xy[~self._near_map("structure", np.stack(_to_world(pose, xy[:, 0], xy[:, 1]), axis=-1))]
+            off = ~self._near_map("structure", np.stack(_to_world(pose, xy[:, 0], xy[:, 1]), axis=-1))
+            if self.hidden_max_m is not None and off.any():
+                cells = cells.copy()
+                cells[cells] = off
+                off = off[off] & _compact(cells, self.hidden_max_m / self.resolution)[cells]
+                xy = np.stack([bx[cells], by[cells]], axis=-1)
+            xy = xy[off]
         return xy
 
     def _static_cells(self, bx: np.ndarray, by: np.ndarray, pose) -> np.ndarray:
@@ -210,6 +224,20 @@ class ObstacleMemory:
         """Body-frame positions (K, 2) of the confirmed movers now (constant velocity since seen)."""
         now = [tr.xy + tr.v * (t_s - tr.last_t) for tr in self.movers.movers()]
         return _to_body(pose, np.asarray(now).reshape(-1, 2))
+
+
+def _compact(mask: np.ndarray, max_cells: float, link: int = 3) -> np.ndarray:
+    """The True cells of ``mask`` whose group (cells within ``link`` cells of each other chain
+    into one: a wall seen in fragments is one group) has a bounding box no longer than
+    ``max_cells`` cells on its diagonal (OpenCV's dilation and connected components)."""
+    k = np.ones((2 * link + 1, 2 * link + 1), np.uint8)
+    grown = cv2.dilate(mask.astype(np.uint8), k)
+    _, labels, stats, _ = cv2.connectedComponentsWithStats(grown, connectivity=8)
+    w = np.maximum(stats[:, cv2.CC_STAT_WIDTH] - 2 * link, 1)
+    h = np.maximum(stats[:, cv2.CC_STAT_HEIGHT] - 2 * link, 1)
+    small = np.hypot(w, h) <= max_cells
+    small[0] = False  # the background
+    return small[labels] & mask
 
 
 def _lookup(mask: np.ndarray, grid: OccupancyGrid, xy: np.ndarray, outside: bool = False) -> np.ndarray:
