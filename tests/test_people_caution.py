@@ -173,3 +173,35 @@ def test_a_tall_wall_that_the_overhead_map_holds_as_unknown_is_not_hidden():
     assert len(_hidden_after_turning(tall=True, overhead=overhead)) == 0
     far = OccupancyGrid(np.full((20, 20), FREE, np.int8), (-3.0, -3.0), RES)  # the person is off this M
     assert len(_hidden_after_turning(tall=True, overhead=far)) == 0
+
+
+def _hidden_with(points, **kw) -> np.ndarray:
+    """Hidden cells after seeing tall ``points`` and turning away, with a free M all round (a
+    wall of M's along y = 1.35-1.45 m) and the memory's ``kw``."""
+    from odg.mapping.grid import UNKNOWN
+
+    overhead = OccupancyGrid(np.full((120, 120), FREE, np.int8), (-3.0, -3.0), RES)
+    overhead.grid[87:89, :] = UNKNOWN
+    mem = ObstacleMemory(memory_s=10.0, size_m=12.0, margin=0.0, hidden=True, **kw)
+    mem.reset((0.0, 0.0, 0.0))
+    mem.set_map(overhead)
+    mem.update(_frame(points, True), (0.0, 0.0, 0.0), 0.0, R)
+    return mem.update(_frame([], True), (0.0, 0.0, -math.radians(60)), 0.25, R).hidden_xy
+
+
+# M's wall seen 0.4 m off M (a pose error), in fragments: every other cell of 1.5 m
+SHIFTED_WALL = [(1.5 + 0.1 * k, 1.0) for k in range(15)]
+
+
+def test_hidden_max_m_drops_a_wall_shifted_off_the_map_and_keeps_a_person():
+    assert len(_hidden_with(SHIFTED_WALL)) >= 5  # without it: a phantom person, the caution acts
+    assert len(_hidden_with(SHIFTED_WALL, hidden_max_m=1.0)) == 0
+    person = _hidden_with(PERSON, hidden_max_m=1.0)
+    assert len(person) >= 3 and len(person) == len(_hidden_with(PERSON))
+    short = _hidden_with(SHIFTED_WALL[:3], hidden_max_m=1.0)  # 0.2 m of it: as small as a person
+    line = [(2.6, -0.1 + 0.05 * k) for k in range(30)]  # 1.5 m, in view, then hidden
+    assert len(_hidden_with(line)) >= 10
+    both = _hidden_with(SHIFTED_WALL[:3] + line, hidden_max_m=1.0)
+    assert len(short) >= 2 and np.array_equal(both, short)  # the 1.5 m group goes, the 0.2 m one stays
+    with pytest.raises(ValueError):
+        ObstacleMemory(hidden=True, hidden_max_m=0.0)
