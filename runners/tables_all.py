@@ -210,6 +210,7 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Aggregate("latency_val", "variant_table", ("variant_table.md",), extra=("--key", "execution.compensate_latency")),
     Aggregate("narrow_val", "variant_table", ("variant_table.md",),
               extra=("--key", "selector.narrow_gain_m", "--key", "execution.narrow_turn_deg")),
+    Aggregate("hidden_val", "variant_table", ("variant_table.md",), extra=("--key", "memory.hidden_max_m")),
     Tables("numerics/default_epyc_avx2"),
     Tables("numerics/portable_epyc_avx2"),
     Tables("numerics/default_epyc_zen3"),

@@ -11,6 +11,8 @@
 # val episodes MCR is no higher and SR no lower (each by more than 1 episode), and (iii) the
 # caution steps on these 60 episodes (no person in them) fall by at least half.
 #   python run.py -m +sweep=hidden_val hydra/launcher=joblib hydra.launcher.n_jobs=2
+# Result (docs/results/hidden_val/): SR 58 -> 57, CR 6 -> 4, caution steps 409 -> 255 of ~5,200:
+# (iii) fails, so the option is not kept.
 sweep_name: hidden_val
 defaults:
   - override /sensors: realistic
