@@ -205,3 +205,10 @@ def test_hidden_max_m_drops_a_wall_shifted_off_the_map_and_keeps_a_person():
     assert len(short) >= 2 and np.array_equal(both, short)  # the 1.5 m group goes, the 0.2 m one stays
     with pytest.raises(ValueError):
         ObstacleMemory(hidden=True, hidden_max_m=0.0)
+
+
+def test_structure_m_widens_what_counts_as_the_map_s_walls():
+    near_wall = [(1.8 + 0.05 * k, 1.15) for k in range(5)]  # 0.2 m from M's wall (y = 1.35): 4 cells
+    assert len(_hidden_with(near_wall)) >= 3  # beyond the default two cells: a person
+    assert len(_hidden_with(near_wall, structure_m=0.25)) == 0
+    assert len(_hidden_with(PERSON, structure_m=0.15)) == len(_hidden_with(PERSON))  # 0.25 m and more from it

@@ -40,6 +40,8 @@ seconds:
   of such cells whose bounding box has a diagonal longer than this is not a person: a wall or a
   piece of furniture that a pose or calibration error has shifted off M's structure (under
   realistic sensors the walls the robot passes show as hidden tall cells 0.3-0.5 m off M).
+  ``structure_m`` (default: two cells, 0.1 m) is how near M's walls and furniture a hidden cell
+  counts as theirs, not a person's.
 
 The memory grid is a fixed square of ``size_m`` centred at the start pose (observations beyond
 it are dropped), at the BEV's resolution. Numpy, and OpenCV for the one dilation of M.
@@ -62,7 +64,7 @@ class ObstacleMemory:
     def __init__(self, memory_s: float = 10.0, size_m: float = 30.0, margin: float = 0.05,
                  static_map: bool = False, movers: Mapping | MoverTracker | None = None,
                  hidden: bool = False, hidden_s: float | None = None, tall_renew: bool = False,
-                 hidden_max_m: float | None = None) -> None:
+                 hidden_max_m: float | None = None, structure_m: float | None = None) -> None:
         if not memory_s > 0 or not size_m > 0:
             raise ValueError(f"memory_s and size_m must be > 0, got {memory_s}, {size_m}")
         self.memory_s, self.size_m, self.margin = float(memory_s), float(size_m), float(margin)
@@ -74,13 +76,16 @@ class ObstacleMemory:
         if hidden_max_m is not None and not hidden_max_m > 0:
             raise ValueError(f"memory.hidden_max_m must be > 0 (or null), got {hidden_max_m}")
         self.hidden_max_m = None if hidden_max_m is None else float(hidden_max_m)
+        if structure_m is not None and not structure_m >= 0:
+            raise ValueError(f"memory.structure_m must be >= 0 (or null), got {structure_m}")
+        self.structure_m = None if structure_m is None else float(structure_m)
         if movers is not None and not isinstance(movers, MoverTracker):
             movers = MoverTracker(**dict(movers))
         self.movers: MoverTracker | None = movers
         self.dynamic_xy = self._appeared = np.zeros((0, 2))
         self._obst_t = self._free_t = None
         self._static: OccupancyGrid | None = None
-        self._near: dict[str, np.ndarray] = {}  # M's masks dilated by _near_map, per kind
+        self._near: dict[tuple[str, int], np.ndarray] = {}  # M's masks dilated by _near_map, per kind and reach
 
     def set_map(self, grid: OccupancyGrid | None) -> None:
         """The overhead map M: ``static_map`` writes its OCCUPIED cells into every BEV, and the
@@ -164,7 +169,8 @@ class ObstacleMemory:
         M's walls and furniture (:meth:`_near_map`; all of them without a map)."""
         xy = np.stack([bx[cells], by[cells]], axis=-1)
         if self._static is not None and len(xy):
-            off = ~self._near_map("structure", np.stack(_to_world(pose, xy[:, 0], xy[:, 1]), axis=-1))
+            reach = 2 if self.structure_m is None else int(math.ceil(self.structure_m / self._static.resolution - 1e-9))
+            off = ~self._near_map("structure", np.stack(_to_world(pose, xy[:, 0], xy[:, 1]), axis=-1), reach)
             if self.hidden_max_m is not None and off.any():
                 cells = cells.copy()
                 cells[cells] = off
@@ -207,10 +213,10 @@ class ObstacleMemory:
         ``"occupied"`` (its OCCUPIED cells; False off M), or ``"structure"`` (every cell not FREE,
         True off M: the room's walls, which the overhead camera sees edge-on and M holds as
         UNKNOWN, and its furniture, are not people). Each dilation is made once per map."""
-        if kind not in self._near:
+        if (kind, cells) not in self._near:
             solid = self._static.grid == OCCUPIED if kind == "occupied" else self._static.grid != FREE
-            self._near[kind] = near_cells(solid, cells)
-        return _lookup(self._near[kind], self._static, xy, outside=kind == "structure")
+            self._near[kind, cells] = near_cells(solid, cells)
+        return _lookup(self._near[kind, cells], self._static, xy, outside=kind == "structure")
 
     def _predicted_cells(self, bx: np.ndarray, by: np.ndarray, pose, t_s: float) -> np.ndarray:
         """BEV cells (body-frame centres) inside a disc a mover will sweep over the horizon."""
