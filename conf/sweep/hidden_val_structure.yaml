@@ -4,12 +4,10 @@
 # its 60 realistic val episodes with no person; on a traced one (procgen_val_corner_2 path 3) the
 # hidden cells left lie 0.15-0.25 m from M's walls and furniture, with a pose error of 0.12-0.3 m,
 # just beyond the default reach (two cells, 0.1 m). The same 60 realistic val episodes with both;
-# with a person: the 72 people val episodes (procgen_val_people_seeds), with and without both, by
-# command line:
+# with a person, the 72 people val episodes (procgen_val_people_seeds) with and without both:
 #   python run.py -m +sweep=hidden_val_structure hydra/launcher=joblib hydra.launcher.n_jobs=2
-#   python run.py -m +sweep=hidden_val_people "+memory.hidden_max_m=choice(null,1.0)" +memory.structure_m=0.3 sweep_name=hidden_val_structure_people hydra/launcher=joblib hydra.launcher.n_jobs=2
-# (the people runs without it take structure_m 0.3 with hidden_max_m null: the people part
-# compares the full option against that and against hidden_val_people's null arm where run)
+#   python run.py -m +sweep=procgen_val_people_seeds method=odg_people +memory.hidden_max_m=1.0 +memory.structure_m=0.3 sweep_name=hidden_val_structure_people_on hydra/launcher=joblib hydra.launcher.n_jobs=2
+#   python run.py -m +sweep=procgen_val_people_seeds method=odg_people sweep_name=hidden_val_structure_people_off hydra/launcher=joblib hydra.launcher.n_jobs=2
 # Rule, fixed before the run (hidden_val's): kept, as a setting for a drive whose odometry drifts,
 # if (i) over the 60 realistic episodes SR is no lower and CR no higher than without (narrow_val's
 # runs; each by more than 1 episode), (ii) on the 72 people val episodes MCR is no higher and SR
