@@ -153,9 +153,6 @@ def test_narrow_tier_takes_the_gap_the_rails_refuse():
     assert not rails.fallback and abs(rails.phi_deg) >= 30  # round a block, or back
     narrow = GeodesicSelector(narrow_gain_m=0.3).select(b, [1.0, 0.0], waypoint=wp)
     assert not narrow.fallback and narrow.phi_deg == 0.0 and narrow.admissible[36]
-    # rails at ±0.06 m do not fit the 0.10 m channel either: the narrow tier then changes nothing
-    half = GeodesicSelector(narrow_gain_m=0.3, narrow_rail_m=0.06).select(b, [1.0, 0.0], waypoint=wp)
-    assert half.phi_deg == rails.phi_deg
 
 
 def test_narrow_tier_changes_nothing_where_the_rails_are_clear():
@@ -170,8 +167,6 @@ def test_narrow_tier_changes_nothing_where_the_rails_are_clear():
 def test_narrow_tier_rejects_bad_values():
     with pytest.raises(ValueError):
         GeodesicSelector(narrow_gain_m=-0.1)
-    with pytest.raises(ValueError):
-        GeodesicSelector(narrow_gain_m=0.3, narrow_rail_m=0.2)
 
 
 def test_narrow_selection_is_tracked_and_turned_to_first():

@@ -24,9 +24,9 @@ and the choice does not flip with it (the paper's window reaches 0.5 m behind th
 this much, and it stays admissible while its centre ray is clear (the rails' test flips from
 frame to frame at an inflated edge as the remembered cells are re-rasterised into the turning
 window: Schmitt-trigger hysteresis, strict to enter, relaxed to stay). No admissible heading: Eq. 7's fallback (longest obstacle-free ray) over the same fan.
-``narrow_gain_m`` (off by default): a heading whose centre ray and rails at ``±narrow_rail_m``
-(default 0: the centre ray alone) are clear within ``near_range`` is admissible too when its cost is lower than every rail-clear heading's by this much, or when no
-heading has its rails clear. The BEV's obstacles are already inflated by the robot's radius, so the
+``narrow_gain_m`` (off by default; tried on val and not kept, docs/sensors.md): a heading whose
+centre ray alone is clear within ``near_range`` is admissible too when its cost is lower than
+every rail-clear heading's by this much, or when no heading has its rails clear. The BEV's obstacles are already inflated by the robot's radius, so the
 centre ray is the collision test and the rails are a margin for tracking error; in a gap about as
 wide as the inflated obstacles leave, no heading into it keeps both rails clear unless the robot
 is aligned with it to a few degrees, and the rails' rule sends the robot back the way it came.
@@ -52,8 +52,7 @@ class GeodesicSelector(TraversabilitySelector):
     def __init__(self, probe: float = 0.6, w_phi_m_per_rad: float = 0.05, switch_margin_m: float = 0.1,
                  unknown_factor: float = 1.0, obstacle_factor: float = 50.0, inflation_factor: float = 2.0,
                  clearance_decay: float = 10.0, num_headings: int = 73, fan_deg: float = 180.0,
-                 near_range: float = 0.6, narrow_gain_m: float | None = None,
-                 narrow_rail_m: float = 0.0, **kw) -> None:
+                 near_range: float = 0.6, narrow_gain_m: float | None = None, **kw) -> None:
         super().__init__(num_headings=num_headings, fan_deg=fan_deg, near_range=near_range, **kw)
         if not probe > 0:
             raise ValueError(f"probe must be > 0, got {probe}")
@@ -63,9 +62,6 @@ class GeodesicSelector(TraversabilitySelector):
         if narrow_gain_m is not None and not narrow_gain_m >= 0:
             raise ValueError(f"narrow_gain_m must be >= 0 or null, got {narrow_gain_m}")
         self.narrow_gain = None if narrow_gain_m is None else float(narrow_gain_m)
-        if not 0 <= narrow_rail_m <= self.rail_offset:
-            raise ValueError(f"narrow_rail_m must be in [0, rail_offset={self.rail_offset}], got {narrow_rail_m}")
-        self.narrow_rail = float(narrow_rail_m)
         self.field = dict(unknown_factor=float(unknown_factor), obstacle_factor=float(obstacle_factor),
                           inflation_factor=float(inflation_factor), clearance_decay=float(clearance_decay))
         self._prev: int | None = None  # candidate index chosen last frame (φ grid is fixed)
@@ -87,14 +83,7 @@ class GeodesicSelector(TraversabilitySelector):
         _, u, _, near, st, _ = probe = self._probe(bev, d_hat)
         base = self._decide(*probe)
         centre_clear = ~(st[:, 0, near] == OBSTACLE).any(axis=1)
-        narrow_clear = centre_clear
-        if self.narrow_gain is not None and self.narrow_rail > 0:
-            s = np.arange(1, int(near.sum()) + 1) * bev.resolution
-            nrm = np.stack([-u[:, 1], u[:, 0]], axis=1)
-            rails = np.array([self.narrow_rail, -self.narrow_rail])
-            pts = s[None, None, :, None] * u[:, None, None, :] + rails[None, :, None, None] * nrm[:, None, None, :]
-            narrow_clear = centre_clear & ~(bev.lookup(pts) == OBSTACLE).any(axis=(1, 2))
-        narrow = self.narrow_gain is not None and waypoint is not None and narrow_clear.any()
+        narrow = self.narrow_gain is not None and waypoint is not None and centre_clear.any()
         if waypoint is None or (base.fallback and not narrow):
             self._prev = None
             return base
@@ -108,12 +97,12 @@ class GeodesicSelector(TraversabilitySelector):
         costs = np.where(admissible, raw, np.inf)
         j = int(np.lexsort((np.abs(self.phi_deg), costs))[0])
         if narrow:
-            wide = np.where(narrow_clear, raw, np.inf)
+            wide = np.where(centre_clear, raw, np.inf)
             k = int(np.lexsort((np.abs(self.phi_deg), wide))[0])
             if not np.isfinite(costs[j]) or wide[k] + self.narrow_gain < costs[j]:
                 self._prev = k
                 return replace(base, direction=u[k].copy(), phi_deg=float(self.phi_deg[k]), fallback=False,
-                               admissible=admissible | narrow_clear, costs=wide, narrow=True)
+                               admissible=admissible | centre_clear, costs=wide, narrow=True)
         if p is not None and np.isfinite(costs[p]) and costs[p] <= costs[j] + self.switch_margin:
             j = p
         self._prev = j
