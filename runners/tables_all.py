@@ -210,7 +210,11 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Aggregate("latency_val", "variant_table", ("variant_table.md",), extra=("--key", "execution.compensate_latency")),
     Aggregate("narrow_val", "variant_table", ("variant_table.md",),
               extra=("--key", "selector.narrow_gain_m", "--key", "execution.narrow_turn_deg")),
-    Aggregate("hidden_val", "variant_table", ("variant_table.md",), extra=("--key", "memory.hidden_max_m")),
+    Aggregate("hidden_val", "variant_table", ("variant_table.md",),
+              extra=("--key", "memory.hidden_max_m", "--key", "memory.structure_m")),
+    Aggregate("caution_drift", "variant_table", ("variant_table.md",),  # beside the same episodes' shipped runs
+              extra=("--key", "memory.hidden_max_m", "--key", "memory.structure_m", "--methods", "odg_people",
+                     "--compared-only"), also=("realistic_people",)),
     Tables("numerics/default_epyc_avx2"),
     Tables("numerics/portable_epyc_avx2"),
     Tables("numerics/default_epyc_zen3"),
