@@ -35,6 +35,11 @@
 #   replanner.skip_tall: the shipped outcomes (+sweep=procgen_val_corner_people_tall)
 #   replanner.skip_structure: SR 0.91, MCR 0.24, but the corner offices without a person
 #     SR 0.95 -> 0.90 (+sweep=procgen_val_corner_structure)
+# Under sensors=realistic (docs/sensors.md), not in this method:
+#   selector.narrow_gain_m 0.3 (+sweep=narrow_val): SR 117 -> 119 of 120, CR 7 -> 9: not kept
+#   memory.hidden_max_m 1.0 + memory.structure_m 0.3 (+sweep=hidden_val_structure): the caution's
+#     steps with no person 409 -> 1, SR 58 -> 57, people val SR 72 -> 71, contacts 7 -> 8: kept as
+#     a setting for a drifting drive (append both); on the eval sweeps it changes no goal
 # odg_safe keeps its own row; the first odg_people (before quiet_s and repeat_block_m) is
 # docs/results/people_randobs/first/ and people_procgen/first/.
 defaults:
