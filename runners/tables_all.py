@@ -213,8 +213,8 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Aggregate("hidden_val", "variant_table", ("variant_table.md",),
               extra=("--key", "memory.hidden_max_m", "--key", "memory.structure_m")),
     Aggregate("caution_drift", "variant_table", ("variant_table.md",),  # beside the same episodes' shipped runs
-              extra=("--key", "memory.hidden_max_m", "--key", "memory.structure_m", "--methods", "odg_people",
-                     "--compared-only"), also=("realistic_people",)),
+              extra=("--key", "localizer._target_", "--key", "memory.hidden_max_m", "--key", "memory.structure_m",
+                     "--methods", "odg_people", "--compared-only"), also=("realistic_people", "localizer")),
     Tables("numerics/default_epyc_avx2"),
     Tables("numerics/portable_epyc_avx2"),
     Tables("numerics/default_epyc_zen3"),
