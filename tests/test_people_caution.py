@@ -61,11 +61,12 @@ def _frame(points_xy, tall: bool, fov: bool = True) -> BEVGrid:
 PERSON = [(2.0, 0.9 + 0.05 * k) for k in range(5)]  # 2.0 m ahead, 0.9-1.1 m to the left: in view
 
 
-def _hidden_after_turning(tall: bool, overhead: OccupancyGrid | None = None) -> np.ndarray:
-    mem = ObstacleMemory(memory_s=10.0, size_m=12.0, margin=0.0, hidden=True)
+def _hidden_after_turning(tall: bool, overhead: OccupancyGrid | None = None, points=PERSON, **kw) -> np.ndarray:
+    """Hidden cells after seeing ``points`` (tall or not) and turning away, with the memory's ``kw``."""
+    mem = ObstacleMemory(memory_s=10.0, size_m=12.0, margin=0.0, hidden=True, **kw)
     mem.reset((0.0, 0.0, 0.0))
     mem.set_map(overhead)
-    seen = mem.update(_frame(PERSON, tall), (0.0, 0.0, 0.0), 0.0, R)
+    seen = mem.update(_frame(points, tall), (0.0, 0.0, 0.0), 0.0, R)
     assert len(seen.hidden_xy) == 0  # observed this frame: not hidden
     turned = (0.0, 0.0, -math.radians(60))  # the robot turned right: the person is out of view
     return mem.update(_frame([], tall), turned, 0.25, R).hidden_xy
@@ -182,11 +183,7 @@ def _hidden_with(points, **kw) -> np.ndarray:
 
     overhead = OccupancyGrid(np.full((120, 120), FREE, np.int8), (-3.0, -3.0), RES)
     overhead.grid[87:89, :] = UNKNOWN
-    mem = ObstacleMemory(memory_s=10.0, size_m=12.0, margin=0.0, hidden=True, **kw)
-    mem.reset((0.0, 0.0, 0.0))
-    mem.set_map(overhead)
-    mem.update(_frame(points, True), (0.0, 0.0, 0.0), 0.0, R)
-    return mem.update(_frame([], True), (0.0, 0.0, -math.radians(60)), 0.25, R).hidden_xy
+    return _hidden_after_turning(True, overhead, points, **kw)
 
 
 # M's wall seen 0.4 m off M (a pose error), in fragments: every other cell of 1.5 m

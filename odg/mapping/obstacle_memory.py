@@ -167,17 +167,14 @@ class ObstacleMemory:
     def _hidden_body(self, cells: np.ndarray, bx: np.ndarray, by: np.ndarray, pose) -> np.ndarray:
         """Body-frame centres (K, 2) of the remembered, unobserved obstacle ``cells`` that lie off
         M's walls and furniture (:meth:`_near_map`; all of them without a map)."""
-        xy = np.stack([bx[cells], by[cells]], axis=-1)
-        if self._static is not None and len(xy):
+        if self._static is not None and cells.any():
             reach = 2 if self.structure_m is None else int(math.ceil(self.structure_m / self._static.resolution - 1e-9))
-            off = ~self._near_map("structure", np.stack(_to_world(pose, xy[:, 0], xy[:, 1]), axis=-1), reach)
-            if self.hidden_max_m is not None and off.any():
-                cells = cells.copy()
-                cells[cells] = off
-                off = off[off] & _compact(cells, self.hidden_max_m / self.resolution)[cells]
-                xy = np.stack([bx[cells], by[cells]], axis=-1)
-            xy = xy[off]
-        return xy
+            off = cells.copy()
+            off[cells] = ~self._near_map("structure", np.stack(_to_world(pose, bx[cells], by[cells]), axis=-1), reach)
+            if self.hidden_max_m is not None:
+                off &= _compact(off, self.hidden_max_m / self.resolution)
+            cells = off
+        return np.stack([bx[cells], by[cells]], axis=-1)
 
     def _static_cells(self, bx: np.ndarray, by: np.ndarray, pose) -> np.ndarray:
         """BEV cells (body-frame centres ``bx, by``) whose world point is OCCUPIED in M."""
