@@ -228,6 +228,7 @@ RULES: list[tuple[str, str, str]] = [
     ("mapper.bev.z_max", "float > 0", "m"),
     ("mapper.bev.margin", "float >= 0", "m"),
     ("mapper.bev.tall_m", "float > 0 | null", "m"),  # odg_people: a point this high marks a cell tall (a standing person)
+    ("mapper.bev.clip_rows", "int >= 0", ""),  # top image rows whose obstacle points mark a cell cut off (odg/mapping/bev.py)
     ("mapper.bev.extent", "float[] > 0", "m"),  # (forward, half width, back) of the BEV window
     # ---------------------------------------------------------------- planner, segmenter
     ("planner.robot_radius", "float > 0", "m"),

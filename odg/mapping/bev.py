@@ -47,6 +47,12 @@ class BEVGrid:
     # body-frame centres (K, 2) of the 5 cm cells, at any range of the depth gate, holding a point
     # at tall_m or higher (None: not asked for)
     tall_xy: np.ndarray | None = None
+    # body-frame centres (K, 2) of the cells holding an obstacle point from the image's top
+    # ``clip_rows`` rows (an object whose top the view cuts off), and of those holding obstacle
+    # points whose top the view shows below tall_m (none tall, none cut off within a cell); None:
+    # not asked for (``clip_rows`` 0)
+    clipped_xy: np.ndarray | None = None
+    low_xy: np.ndarray | None = None
     # body-frame centres (K, 2) of this frame's obstacle cells that appeared where the floor was
     # seen within the memory (odg.mapping.obstacle_memory with a tracker; None: no tracking)
     appeared_xy: np.ndarray | None = None
@@ -108,6 +114,7 @@ def traversability_bev(
     d_min: float = D_MIN,
     d_max: float = D_MAX,
     tall_m: float | None = None,
+    clip_rows: int = 0,
 ) -> BEVGrid:
     """BEV traversability grid (§3.3.2) of one onboard depth frame.
 
@@ -119,7 +126,8 @@ def traversability_bev(
     no body is assumed. ``tall_m`` (beyond the paper): also list ``tall_xy``, the cells (at the
     grid's resolution, inside the depth gate but not only inside the grid) holding a point at least
     this high: a standing person, where the post-map boxes are lower. The camera sees 1 m up only
-    beyond ~2.3 m, past most of the grid, so the list is not clipped to it.
+    beyond ~2.3 m, past most of the grid, so the list is not clipped to it. ``clip_rows`` (with
+    ``tall_m``; beyond the paper): also list ``clipped_xy`` and ``low_xy`` (:func:`clip_lists`).
     """
     forward, half_width, back = (float(e) for e in extent)
     cols = int(round((forward + back) / resolution))
@@ -133,14 +141,51 @@ def traversability_bev(
     floor[flat[inside & (np.abs(h) < tau_f)]] = True
     obst[flat[inside & (h > z_min) & (h < z_max)]] = 1
 
-    tall = None
+    tall = clipped = low = None
     if tall_m is not None:
         hi = (h >= tall_m) & (h < z_max)
         cells = np.unique(np.floor(np.stack([x[hi], y[hi]], axis=-1) / resolution).astype(np.int64), axis=0)
         tall = (cells.reshape(-1, 2) + 0.5) * resolution
+        if clip_rows > 0:
+            d = np.asarray(depth, dtype=np.float32)
+            with np.errstate(invalid="ignore"):
+                valid = (d > d_min) & (d < d_max)  # backproject_xyh's points, in the same order
+            top = np.zeros(d.shape, dtype=bool)
+            top[:int(clip_rows)] = True
+            clipped, low = clip_lists(x, y, (h > z_min) & (h < z_max), hi, top[valid], resolution)
     floor, obst = floor.reshape(rows, cols), obst.reshape(rows, cols)
     return BEVGrid(states=three_state(floor, obst, robot_radius + margin, resolution), resolution=float(resolution),
-                   origin_xy=origin, floor=floor, obstacle_raw=obst.astype(bool), tall_xy=tall)
+                   origin_xy=origin, floor=floor, obstacle_raw=obst.astype(bool), tall_xy=tall,
+                   clipped_xy=clipped, low_xy=low)
+
+
+def clip_lists(x: np.ndarray, y: np.ndarray, obstacle: np.ndarray, tall: np.ndarray, top: np.ndarray,
+               resolution: float) -> tuple[np.ndarray, np.ndarray]:
+    """(clipped, low) body-frame cell centres (K, 2) of one frame's points (beyond the paper).
+
+    The onboard camera sees ``tall_m`` up only beyond ~2 m: nearer, a standing person and a box
+    look alike, both cut off by the image's upper edge. ``clipped``: the cells of obstacle points in
+    the top image rows (``top``), an object taller than the view there; ``low``: the cells of
+    obstacle points whose top the view shows, below ``tall_m`` (no tall or clipped point within one
+    cell: the rays of one image column fan out a little under the camera's pitch).
+    """
+    ij = np.floor(np.stack([x, y], axis=-1) / resolution).astype(np.int64)
+    key = (ij[:, 0] + _KEY_OFF) * _KEY_MUL + (ij[:, 1] + _KEY_OFF)
+    clipped = np.unique(key[obstacle & top])
+    high = np.unique(key[obstacle & (top | tall)])
+    near_high = np.unique((high[:, None] + _NEIGHBOURS[None, :]).ravel())
+    low = np.setdiff1d(np.unique(key[obstacle & ~tall]), near_high, assume_unique=True)
+    return _centres(clipped, resolution), _centres(low, resolution)
+
+
+# cell keys: body-frame cell (i, j) -> one int64 (a depth gate of 8 m is 160 cells at 5 cm)
+_KEY_OFF, _KEY_MUL = 1 << 15, 1 << 16
+_NEIGHBOURS = np.array([di * _KEY_MUL + dj for di in (-1, 0, 1) for dj in (-1, 0, 1)], dtype=np.int64)
+
+
+def _centres(keys: np.ndarray, resolution: float) -> np.ndarray:
+    ij = np.stack([keys // _KEY_MUL - _KEY_OFF, keys % _KEY_MUL - _KEY_OFF], axis=-1)
+    return (ij.reshape(-1, 2) + 0.5) * resolution
 
 
 def three_state(floor: np.ndarray, obstacle: np.ndarray, inflation_m: float, resolution: float) -> np.ndarray:

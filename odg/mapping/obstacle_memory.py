@@ -41,7 +41,11 @@ seconds:
   piece of furniture that a pose or calibration error has shifted off M's structure (under
   realistic sensors the walls the robot passes show as hidden tall cells 0.3-0.5 m off M).
   ``structure_m`` (default: two cells, 0.1 m) is how near M's walls and furniture a hidden cell
-  counts as theirs, not a person's.
+  counts as theirs, not a person's. Where the BEV also lists the cells the image's upper edge
+  cuts off and those whose top it shows below tall_m (``mapper.bev.clip_rows``), a cell cut off
+  within ``hidden_s`` and not floor since is a candidate too unless it was ever seen low since
+  the floor was last seen there: a person first seen from within ~2 m, where the camera cannot
+  tell them from a box, may be one (docs/safety.md: half the eval contacts).
 
 The memory grid is a fixed square of ``size_m`` centred at the start pose (observations beyond
 it are dropped), at the BEV's resolution. Numpy, and OpenCV for the one dilation of M.
@@ -100,6 +104,8 @@ class ObstacleMemory:
         self._origin = np.asarray(start_pose[:2], dtype=np.float64) - n * self.resolution / 2
         self._obst_t = np.full((n, n), -np.inf, dtype=np.float64)
         self._tall_t = np.full((n, n), -np.inf, dtype=np.float64)
+        self._clip_t = np.full((n, n), -np.inf, dtype=np.float64)
+        self._low_t = np.full((n, n), -np.inf, dtype=np.float64)
         self._free_t = np.full((n, n), -np.inf, dtype=np.float64)
         if self.movers is not None:
             self.movers.reset()
@@ -133,6 +139,10 @@ class ObstacleMemory:
         if self.hidden and bev.tall_xy is not None and len(bev.tall_xy):
             tr, tc, tok = self._index(bev.tall_xy[:, 0], bev.tall_xy[:, 1], pose)
             self._tall_t[tr[tok], tc[tok]] = t_s
+        if self.hidden and bev.clipped_xy is not None:
+            for xy, times in ((bev.clipped_xy, self._clip_t), (bev.low_xy, self._low_t)):
+                tr, tc, tok = self._index(xy[:, 0], xy[:, 1], pose)
+                times[tr[tok], tc[tok]] = t_s
         m = ok & cur_floor
         self._free_t[row[m], col[m]] = t_s  # clearing: the floor is seen there now
         r, c = np.where(ok, row, 0), np.where(ok, col, 0)
@@ -158,11 +168,16 @@ class ObstacleMemory:
 
     def _candidates(self, mem_obst, ok, r, c, ft, t_s: float, bev: BEVGrid) -> np.ndarray:
         """BEV cells that may hold a person: seen tall within ``hidden_s`` and not floor since,
-        or, where the BEV lists no tall points, every remembered obstacle."""
+        or cut off by the view's upper edge within ``hidden_s``, not floor since and never seen
+        low since the floor; where the BEV lists no tall points, every remembered obstacle."""
         if bev.tall_xy is None:
             return mem_obst
         tt = self._tall_t[r, c]
-        return ok & (tt >= t_s - self.hidden_s) & (tt > ft)
+        cand = ok & (tt >= t_s - self.hidden_s) & (tt > ft)
+        if bev.clipped_xy is not None:
+            ct = self._clip_t[r, c]
+            cand |= ok & (ct >= t_s - self.hidden_s) & (ct > ft) & ~(self._low_t[r, c] > ft)
+        return cand
 
     def _hidden_body(self, cells: np.ndarray, bx: np.ndarray, by: np.ndarray, pose) -> np.ndarray:
         """Body-frame centres (K, 2) of the remembered, unobserved obstacle ``cells`` that lie off
