@@ -212,6 +212,11 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
               extra=("--key", "selector.narrow_gain_m", "--key", "execution.narrow_turn_deg")),
     Aggregate("hidden_val", "variant_table", ("variant_table.md",),
               extra=("--key", "memory.hidden_max_m", "--key", "memory.structure_m")),
+    Aggregate("clip_val", "variant_table", ("variant_table.md",),  # beside the same val episodes' shipped runs
+              extra=("--key", "mapper.bev.clip_rows", "--methods", "odg_people"),
+              also=("procgen_val_people/seeds_shipped", "procgen_val_people/static_shipped",
+                    "procgen_val_corner/people_quiet1.0_block0.5")),
+    Aggregate("clip_val", "mover_contacts", ("mover_contacts.md",)),
     Aggregate("caution_drift", "variant_table", ("variant_table.md",),  # beside the same episodes' shipped runs
               extra=("--key", "localizer._target_", "--key", "memory.hidden_max_m", "--key", "memory.structure_m",
                      "--methods", "odg_people", "--compared-only"), also=("realistic_people", "localizer")),

@@ -209,3 +209,47 @@ def test_structure_m_widens_what_counts_as_the_map_s_walls():
     assert len(_hidden_with(near_wall)) >= 3  # beyond the default two cells: a person
     assert len(_hidden_with(near_wall, structure_m=0.25)) == 0
     assert len(_hidden_with(PERSON, structure_m=0.15)) == len(_hidden_with(PERSON))  # 0.25 m and more from it
+
+
+def test_the_bev_tells_a_person_cut_off_by_the_view_from_a_low_box():
+    """clip_rows: within ~2 m the camera cannot see tall_m up; a person's cells are cut off by the
+    image's upper edge, a low box's top is in view (low), and nothing is listed by default."""
+    cal = forward_calibration((0.1, 0.0, 0.25), pitch_down_deg=10.0)
+    person = (1.3, -0.2, 1.6, 0.2, 1.7)  # 1.2 m ahead of the camera: the view's top there ~0.63 m
+    box = (1.3, 0.7, 1.6, 1.0, 0.3)  # a low post-map box beside the person
+    depth = render_depth(ONBOARD, cal, [person, box])
+    b = traversability_bev(depth, ONBOARD, cal, robot_radius=R, tall_m=0.9, clip_rows=1)
+    assert len(b.tall_xy) == 0  # the person's top is above the view: never tall from here
+    clipped, low = b.clipped_xy, b.low_xy
+    assert len(clipped) >= 4 and ((clipped[:, 0] > 1.25) & (clipped[:, 0] < 1.4) & (np.abs(clipped[:, 1]) < 0.25)).all()
+    assert len(low) >= 4 and (low[:, 1] > 0.6).all()  # the box's face only, none of the person's
+    assert not (np.hypot(*(clipped[:, None] - low[None]).transpose(2, 0, 1)) < 0.07).any()
+    plain = traversability_bev(depth, ONBOARD, cal, robot_radius=R, tall_m=0.9)
+    assert plain.clipped_xy is None and plain.low_xy is None and np.array_equal(plain.states, b.states)
+
+
+def _clip_frame(points_xy, clipped: bool, fov: bool = True) -> BEVGrid:
+    """:func:`_frame` with nothing tall and ``points_xy`` listed as cut off (or as seen low)."""
+    b = _frame(points_xy, tall=False, fov=fov)
+    xy = np.array(points_xy if fov else [], dtype=np.float64).reshape(-1, 2)
+    b.clipped_xy, b.low_xy = (xy, np.zeros((0, 2))) if clipped else (np.zeros((0, 2)), xy)
+    return b
+
+
+def _hidden_clip(frames) -> np.ndarray:
+    """Hidden cells after the frames ``(points, clipped)`` seen in turn, then turning away."""
+    mem = ObstacleMemory(memory_s=10.0, size_m=12.0, margin=0.0, hidden=True)
+    mem.reset((0.0, 0.0, 0.0))
+    for k, (points, clipped) in enumerate(frames):
+        assert len(mem.update(_clip_frame(points, clipped), (0.0, 0.0, 0.0), 0.25 * k, R).hidden_xy) == 0
+    turned = (0.0, 0.0, -math.radians(60))
+    return mem.update(_clip_frame([], False), turned, 0.25 * len(frames), R).hidden_xy
+
+
+def test_a_cut_off_obstacle_never_seen_low_is_hidden_like_a_tall_one():
+    person = _hidden_clip([(PERSON, True)])
+    assert len(person) == len(_hidden_after_turning(tall=True)) >= 3  # as if seen tall
+    assert len(_hidden_clip([(PERSON, False)])) == 0  # its top seen, low: a box
+    assert len(_hidden_clip([(PERSON, False), (PERSON, True)])) == 0  # seen low from afar, then cut off up close
+    assert len(_hidden_clip([(PERSON, True), (PERSON, False)])) == 0  # low seen since: a box after all
+    assert len(_hidden_after_turning(tall=False)) == 0  # without the lists (clip_rows 0): nothing

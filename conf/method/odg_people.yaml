@@ -40,6 +40,9 @@
 #   memory.hidden_max_m 1.0 + memory.structure_m 0.3 (+sweep=hidden_val_structure): the caution's
 #     steps with no person 409 -> 1, SR 58 -> 57, people val SR 72 -> 71, contacts 7 -> 8: kept as
 #     a setting for a drifting drive (append both); on the eval sweeps it changes no goal
+# On the people val routes (ideal), not in this method:
+#   mapper.bev.clip_rows 1 (an obstacle the view cuts off, never seen low, is a possible person;
+#     +sweep=clip_val): SR 1.00 -> 0.83, contacts 7 -> 7; val offices CR 0.00 -> 0.07: not kept
 # odg_safe keeps its own row; the first odg_people (before quiet_s and repeat_block_m) is
 # docs/results/people_randobs/first/ and people_procgen/first/.
 defaults:
