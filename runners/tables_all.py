@@ -195,6 +195,10 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("realistic_people", ("--ci", "--reference", "odg_people"), also=("randobs_realistic", "procgen_realistic")),
     *(Compare(f"realistic_people/ideal_vs_realistic_{e}.md", a, "realistic_people", ("ideal", "realistic"),
               env_prefix=e) for e, a in (("randobs", "people_randobs"), ("procgen", "people_procgen"))),
+    Tables("people_realistic", ("--ci",)),
+    *(Compare(f"people_realistic/ideal_vs_realistic_{e}.md", a, "people_realistic", ("ideal", "realistic"),
+              env_prefix=e) for e, a in (("randobs_dynamic", "people_randobs"), ("procgen_dynamic", "people_procgen"))),
+    Aggregate("people_realistic", "mover_contacts", ("mover_contacts.md",)),
     Aggregate("procgen_realistic", "robustness_figure", ("robustness.csv", "robustness.md"),
               ideal=("procgen", "archive/v1/procgen")),  # v10's rows first; mppi (no policy) from v1's archive
     Aggregate("robustness", "robustness_figure", ("robustness.csv", "robustness.md"),
