@@ -192,6 +192,9 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     *(Compare(f"randobs_realistic/ideal_vs_realistic_{a}.md", a, "randobs_realistic", ("ideal", "realistic"),
               env_prefix="randobs") for a in ("paper_n10", "randobs_safe", "randobs_mppi")),
     Tables("procgen_realistic", ("--ci",)),
+    # the paper's methods on eval offices 10-29 under realistic sensors, joined with offices 0-9: the claims on all 30
+    Tables("procgen_realistic_30", ("--ci", "--methods", "nomad,navidiffusor,odg_full"), also=("procgen_realistic",)),
+    Compare("procgen_realistic_30/ideal_vs_realistic.md", "procgen", "procgen_realistic_30", ("ideal", "realistic")),
     Tables("realistic_people", ("--ci", "--reference", "odg_people"), also=("randobs_realistic", "procgen_realistic")),
     *(Compare(f"realistic_people/ideal_vs_realistic_{e}.md", a, "realistic_people", ("ideal", "realistic"),
               env_prefix=e) for e, a in (("randobs", "people_randobs"), ("procgen", "people_procgen"))),
