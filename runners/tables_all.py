@@ -195,6 +195,11 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     # the paper's methods on eval offices 10-29 under realistic sensors, joined with offices 0-9: the claims on all 30
     Tables("procgen_realistic_30", ("--ci", "--methods", "nomad,navidiffusor,odg_full"), also=("procgen_realistic",)),
     Compare("procgen_realistic_30/ideal_vs_realistic.md", "procgen", "procgen_realistic_30", ("ideal", "realistic")),
+    # odg_plus_geo and odg_people on offices 10-29 under realistic sensors, joined with offices 0-9: the target on all 30
+    Tables("procgen_realistic_safe_30", ("--ci", "--methods", "odg_plus_geo,odg_people", "--env-prefix", "procgen"),
+           also=("procgen_realistic", "realistic_people")),
+    *(Compare(f"procgen_realistic_safe_30/ideal_vs_realistic_{m}.md", a, "procgen_realistic_safe_30", ("ideal", "realistic"),
+              env_prefix="procgen") for m, a in (("odg_plus_geo", "procgen"), ("odg_people", "people_procgen"))),
     Tables("realistic_people", ("--ci", "--reference", "odg_people"), also=("randobs_realistic", "procgen_realistic")),
     *(Compare(f"realistic_people/ideal_vs_realistic_{e}.md", a, "realistic_people", ("ideal", "realistic"),
               env_prefix=e) for e, a in (("randobs", "people_randobs"), ("procgen", "people_procgen"))),
