@@ -232,6 +232,10 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Aggregate("caution_drift", "variant_table", ("variant_table.md",),  # beside the same episodes' shipped runs
               extra=("--key", "localizer._target_", "--key", "memory.hidden_max_m", "--key", "memory.structure_m",
                      "--methods", "odg_people", "--compared-only"), also=("realistic_people", "localizer")),
+    Aggregate("caution_drift/people", "variant_table", ("variant_table.md",),  # beside people_realistic's runs
+              extra=("--key", "memory.hidden_max_m", "--key", "memory.structure_m", "--compared-only"),
+              also=("people_realistic",)),
+    Aggregate("caution_drift/people", "mover_contacts", ("mover_contacts.md",)),
     Tables("numerics/default_epyc_avx2"),
     Tables("numerics/portable_epyc_avx2"),
     Tables("numerics/default_epyc_zen3"),
