@@ -66,8 +66,7 @@ def backproject_xyh(
     is about twice as fast and exact to ~1e-6 m at room scale)."""
     depth = _check_frame(depth, intr)
     d = depth[::stride, ::stride].astype(np.float32, copy=False)
-    with np.errstate(invalid="ignore"):
-        valid = (d > d_min) & (d < d_max)  # False for NaN; inf fails d < d_max
+    valid = _valid(d, d_min, d_max)
     rays = _floor_rays(intr, stride, np.ascontiguousarray(calib.R_floor, dtype=np.float64).tobytes())
     z = d[valid].astype(dtype, copy=False)
     x = rays[0][valid] * z  # x_w
@@ -77,6 +76,17 @@ def backproject_xyh(
     h = rays[2][valid] * z  # z_w
     np.subtract(dtype(calib.H_cam), h, out=h)
     return x, y, h
+
+
+def valid_pixels(depth: np.ndarray, d_min: float = D_MIN, d_max: float = D_MAX, stride: int = 1) -> np.ndarray:
+    """The (strided) pixels :func:`backproject_xyh` keeps, (H', W') bool; its points are these
+    pixels in row-major order."""
+    return _valid(np.asarray(depth)[::stride, ::stride].astype(np.float32, copy=False), d_min, d_max)
+
+
+def _valid(d: np.ndarray, d_min: float, d_max: float) -> np.ndarray:
+    with np.errstate(invalid="ignore"):
+        return (d > d_min) & (d < d_max)  # False for NaN; inf fails d < d_max
 
 
 def backproject(

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from odg.mapping.backproject import D_MAX, D_MIN, backproject_xyh, cell_indices
+from odg.mapping.backproject import D_MAX, D_MIN, backproject_xyh, cell_indices, valid_pixels
 from odg.mapping.camera import FloorCalibration, PinholeIntrinsics
 
 FREE = 0
@@ -147,10 +147,8 @@ def traversability_bev(
         cells = np.unique(np.floor(np.stack([x[hi], y[hi]], axis=-1) / resolution).astype(np.int64), axis=0)
         tall = (cells.reshape(-1, 2) + 0.5) * resolution
         if clip_rows > 0:
-            d = np.asarray(depth, dtype=np.float32)
-            with np.errstate(invalid="ignore"):
-                valid = (d > d_min) & (d < d_max)  # backproject_xyh's points, in the same order
-            top = np.zeros(d.shape, dtype=bool)
+            valid = valid_pixels(depth, d_min, d_max)  # the pixels of x, y, h, in their order
+            top = np.zeros(valid.shape, dtype=bool)
             top[:int(clip_rows)] = True
             clipped, low = clip_lists(x, y, (h > z_min) & (h < z_max), hi, top[valid], resolution)
     floor, obst = floor.reshape(rows, cols), obst.reshape(rows, cols)
