@@ -7,8 +7,8 @@
 # (min_hits 3); docs/safety.md.
 # Two variants, one parameter each, val only, against the shipped odg_people's archived runs of the
 # same episodes:
-#   python run.py -m +sweep=tracker_val memory.movers.max_age_s=3.0 sweep_name=tracker_val_age3 hydra/launcher=joblib hydra.launcher.n_jobs=2                      # A: 72 people val routes (procgen_val_people/seeds_shipped)
-#   python run.py -m +sweep=tracker_val memory.movers.max_age_s=3.0 env=procgen_val_corner_dynamic path=2,3 sweep_name=tracker_val_corner_age3 hydra/launcher=joblib hydra.launcher.n_jobs=2   # B: 54 (procgen_val_corner/people_dynamic_skipdyn_off)
+#   python run.py -m +sweep=tracker_val method=odg_people memory.movers.max_age_s=3.0 sweep_name=tracker_val_age3 hydra/launcher=joblib hydra.launcher.n_jobs=2                      # A: 72 people val routes (procgen_val_people/seeds_shipped)
+#   python run.py -m +sweep=tracker_val method=odg_people memory.movers.max_age_s=3.0 env=procgen_val_corner_dynamic path=2,3 sweep_name=tracker_val_corner_age3 hydra/launcher=joblib hydra.launcher.n_jobs=2   # B: 54 (procgen_val_corner/people_dynamic_skipdyn_off)
 #   the same two with memory.movers.min_hits=2 (sweep_name=tracker_val_hits2, tracker_val_corner_hits2)
 # Rule, fixed before the run (clip_val's, odg_people's own order): a variant is kept if (i) with a
 # person the contacts pooled over A and B fall by at least 2 (shipped 7 + 13 = 20 of 126), SR on A
