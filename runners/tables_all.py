@@ -229,6 +229,11 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
               also=("procgen_val_people/seeds_shipped", "procgen_val_people/static_shipped",
                     "procgen_val_corner/people_quiet1.0_block0.5")),
     Aggregate("clip_val", "mover_contacts", ("mover_contacts.md",)),
+    Aggregate("tracker_val", "variant_table", ("variant_table.md",),  # beside the same val episodes' shipped runs
+              extra=("--key", "memory.movers.max_age_s", "--methods", "odg_people", "--reference", "1.0"),
+              also=("procgen_val_people/seeds_shipped", "procgen_val_people/static_shipped",
+                    "procgen_val_corner/people_quiet1.0_block0.5", "procgen_val_corner/people_dynamic_skipdyn_off")),
+    Aggregate("tracker_val", "mover_contacts", ("mover_contacts.md",)),
     Aggregate("caution_drift", "variant_table", ("variant_table.md",),  # beside the same episodes' shipped runs
               extra=("--key", "localizer._target_", "--key", "memory.hidden_max_m", "--key", "memory.structure_m",
                      "--methods", "odg_people", "--compared-only"), also=("realistic_people", "localizer")),
