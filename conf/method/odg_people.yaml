@@ -43,6 +43,12 @@
 # On the people val routes (ideal), not in this method:
 #   mapper.bev.clip_rows 1 (an obstacle the view cuts off, never seen low, is a possible person;
 #     +sweep=clip_val): SR 1.00 -> 0.83, contacts 7 -> 7; val offices CR 0.00 -> 0.07: not kept
+# On the people val routes (72) and the corner val offices with a person (54), the same rule
+# (+sweep=tracker_val; docs/results/tracker_val/):
+#   memory.movers.max_age_s 3.0 (a track held 3 s after its last sighting, not 1 s): runs touching
+#     the person 20 -> 18, SR 115 -> 116; without a person every trajectory the same         <- kept
+#   memory.movers.min_hits 2: every trajectory the same (a velocity needs 3 centroids)
+# The runs before it (max_age_s 1.0) are method=odg_people memory.movers.max_age_s=1.0.
 # odg_safe keeps its own row; the first odg_people (before quiet_s and repeat_block_m) is
 # docs/results/people_randobs/first/ and people_procgen/first/.
 defaults:
@@ -62,7 +68,7 @@ memory:
     min_points: 3
     gate_m: 0.6
     window_s: 1.0
-    max_age_s: 1.0
+    max_age_s: 3.0   # a track lives this long after its last sighting, predicted at constant velocity (chosen on val)
     min_hits: 3
     min_speed: 0.1
     horizon_s: 2.0
