@@ -198,13 +198,16 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("procgen_realistic_30", ("--ci", "--methods", "nomad,navidiffusor,odg_full"), also=("procgen_realistic",)),
     Compare("procgen_realistic_30/ideal_vs_realistic.md", "procgen", "procgen_realistic_30", ("ideal", "realistic")),
     # odg_plus_geo and odg_people on offices 10-29 under realistic sensors, joined with offices 0-9: the target on all 30
-    Tables("procgen_realistic_safe_30", ("--ci", "--methods", "odg_plus_geo,odg_people", "--env-prefix", "procgen"),
-           also=("procgen_realistic", "realistic_people")),
-    *(Compare(f"procgen_realistic_safe_30/ideal_vs_realistic_{m}.md", a, "procgen_realistic_safe_30", ("ideal", "realistic"),
-              env_prefix="procgen") for m, a in (("odg_plus_geo", "procgen"), ("odg_people", "people_procgen/tracker_1s"))),
-    Tables("realistic_people", ("--ci", "--reference", "odg_people"), also=("randobs_realistic", "procgen_realistic")),
-    *(Compare(f"realistic_people/ideal_vs_realistic_{e}.md", a, "realistic_people", ("ideal", "realistic"),
-              env_prefix=e) for e, a in (("randobs", "people_randobs/tracker_1s"), ("procgen", "people_procgen/tracker_1s"))),
+    # odg_people with tracks held 3 s (its shipped value) and, in each tracker_1s/, with 1 s: the ideal side alike
+    *(b for sub, people in (("", ""), ("/tracker_1s", "/tracker_1s")) for b in (
+        Tables(f"procgen_realistic_safe_30{sub}", ("--ci", "--methods", "odg_plus_geo,odg_people", "--env-prefix", "procgen"),
+               also=("procgen_realistic", f"realistic_people{sub}")),
+        *(Compare(f"procgen_realistic_safe_30{sub}/ideal_vs_realistic_{m}.md", a, f"procgen_realistic_safe_30{sub}",
+                  ("ideal", "realistic"), env_prefix="procgen")
+          for m, a in (("odg_plus_geo", "procgen"), ("odg_people", f"people_procgen{people}"))),
+        Tables(f"realistic_people{sub}", ("--ci", "--reference", "odg_people"), also=("randobs_realistic", "procgen_realistic")),
+        *(Compare(f"realistic_people{sub}/ideal_vs_realistic_{e}.md", a, f"realistic_people{sub}", ("ideal", "realistic"),
+                  env_prefix=e) for e, a in (("randobs", f"people_randobs{people}"), ("procgen", f"people_procgen{people}"))))),
     Tables("people_realistic", ("--ci",)),
     *(Compare(f"people_realistic/ideal_vs_realistic_{e}.md", a, "people_realistic", ("ideal", "realistic"),
               env_prefix=e) for e, a in (("randobs_dynamic", "people_randobs/tracker_1s"), ("procgen_dynamic", "people_procgen/tracker_1s"))),
@@ -217,10 +220,10 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
               extra=("--key", "localizer._target_", "--key", "localizer.max_dist_m", "--key", "localizer.confirm_m")),
     Aggregate("localizer", "variant_table", ("variant_table.md",),  # beside the same episodes' dead-reckoning runs
               extra=("--key", "localizer._target_", "--methods", "odg_plus_geo,odg_people", "--compared-only"),
-              also=("randobs_realistic", "procgen_realistic", "realistic_people", "robustness")),
+              also=("randobs_realistic", "procgen_realistic", "realistic_people/tracker_1s", "robustness")),
     Aggregate("sensor_factors", "robustness_figure", ("robustness.csv", "robustness.md"),  # one factor at a time, randobs
               extra=("--env", "randobs", "--methods", "odg_people,odg_safe", "--by-factor"),
-              ideal=("people_randobs/tracker_1s", "randobs_safe"), also=("realistic_people", "randobs_realistic")),
+              ideal=("people_randobs/tracker_1s", "randobs_safe"), also=("realistic_people/tracker_1s", "randobs_realistic")),
     Aggregate("latency_val", "variant_table", ("variant_table.md",), extra=("--key", "execution.compensate_latency")),
     Aggregate("narrow_val", "variant_table", ("variant_table.md",),
               extra=("--key", "selector.narrow_gain_m", "--key", "execution.narrow_turn_deg")),
@@ -238,7 +241,7 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Aggregate("tracker_val", "mover_contacts", ("mover_contacts.md",)),
     Aggregate("caution_drift", "variant_table", ("variant_table.md",),  # beside the same episodes' shipped runs
               extra=("--key", "localizer._target_", "--key", "memory.hidden_max_m", "--key", "memory.structure_m",
-                     "--methods", "odg_people", "--compared-only"), also=("realistic_people", "localizer")),
+                     "--methods", "odg_people", "--compared-only"), also=("realistic_people/tracker_1s", "localizer")),
     Aggregate("caution_drift/people", "variant_table", ("variant_table.md",),  # beside people_realistic's runs
               extra=("--key", "memory.hidden_max_m", "--key", "memory.structure_m", "--compared-only"),
               also=("people_realistic",)),
