@@ -106,6 +106,23 @@ class Aggregate:
 
 
 GEO = ("--reference", "odg_plus_geo")
+
+
+def _odg_people_realistic(sub: str) -> tuple:
+    """odg_people under realistic sensors: ``realistic_people{sub}/`` and, with odg_plus_geo, offices
+    10-29 in ``procgen_realistic_safe_30{sub}/`` (joined with offices 0-9), each paired with its ideal
+    runs of the same tracker (``people_*{sub}/``). ``sub``: "" (shipped) or "/tracker_1s"."""
+    return (
+        Tables(f"procgen_realistic_safe_30{sub}", ("--ci", "--methods", "odg_plus_geo,odg_people", "--env-prefix", "procgen"),
+               also=("procgen_realistic", f"realistic_people{sub}")),
+        *(Compare(f"procgen_realistic_safe_30{sub}/ideal_vs_realistic_{m}.md", a, f"procgen_realistic_safe_30{sub}",
+                  ("ideal", "realistic"), env_prefix="procgen")
+          for m, a in (("odg_plus_geo", "procgen"), ("odg_people", f"people_procgen{sub}"))),
+        Tables(f"realistic_people{sub}", ("--ci", "--reference", "odg_people"), also=("randobs_realistic", "procgen_realistic")),
+        *(Compare(f"realistic_people{sub}/ideal_vs_realistic_{e}.md", a, f"realistic_people{sub}", ("ideal", "realistic"),
+                  env_prefix=e) for e, a in (("randobs", f"people_randobs{sub}"), ("procgen", f"people_procgen{sub}"))),
+    )
+
 #: every generated table under docs/results/, in the order docs/results/README.md lists them
 BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("paper"),
@@ -198,16 +215,8 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("procgen_realistic_30", ("--ci", "--methods", "nomad,navidiffusor,odg_full"), also=("procgen_realistic",)),
     Compare("procgen_realistic_30/ideal_vs_realistic.md", "procgen", "procgen_realistic_30", ("ideal", "realistic")),
     # odg_plus_geo and odg_people on offices 10-29 under realistic sensors, joined with offices 0-9: the target on all 30
-    # odg_people with tracks held 3 s (its shipped value) and, in each tracker_1s/, with 1 s: the ideal side alike
-    *(b for sub, people in (("", ""), ("/tracker_1s", "/tracker_1s")) for b in (
-        Tables(f"procgen_realistic_safe_30{sub}", ("--ci", "--methods", "odg_plus_geo,odg_people", "--env-prefix", "procgen"),
-               also=("procgen_realistic", f"realistic_people{sub}")),
-        *(Compare(f"procgen_realistic_safe_30{sub}/ideal_vs_realistic_{m}.md", a, f"procgen_realistic_safe_30{sub}",
-                  ("ideal", "realistic"), env_prefix="procgen")
-          for m, a in (("odg_plus_geo", "procgen"), ("odg_people", f"people_procgen{people}"))),
-        Tables(f"realistic_people{sub}", ("--ci", "--reference", "odg_people"), also=("randobs_realistic", "procgen_realistic")),
-        *(Compare(f"realistic_people{sub}/ideal_vs_realistic_{e}.md", a, f"realistic_people{sub}", ("ideal", "realistic"),
-                  env_prefix=e) for e, a in (("randobs", f"people_randobs{people}"), ("procgen", f"people_procgen{people}"))))),
+    *_odg_people_realistic(""),  # tracks held 3 s, as shipped
+    *_odg_people_realistic("/tracker_1s"),  # the runs before, with 1 s
     Tables("people_realistic", ("--ci",)),
     *(Compare(f"people_realistic/ideal_vs_realistic_{e}.md", a, "people_realistic", ("ideal", "realistic"),
               env_prefix=e) for e, a in (("randobs_dynamic", "people_randobs/tracker_1s"), ("procgen_dynamic", "people_procgen/tracker_1s"))),
