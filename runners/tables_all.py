@@ -123,6 +123,7 @@ def _odg_people_realistic(sub: str) -> tuple:
                   env_prefix=e) for e, a in (("randobs", f"people_randobs{sub}"), ("procgen", f"people_procgen{sub}"))),
     )
 
+
 #: every generated table under docs/results/, in the order docs/results/README.md lists them
 BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("paper"),

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import pytest
+from conftest import load_runner
 
+from odg.analysis.archive import write_archive
 from odg.analysis.variant_table import config_value, sensors_setting, variant_markdown, variant_rows
 
 
@@ -48,11 +50,6 @@ def test_unset_groups_and_ideal_sensors_read_as_such():
 def test_runner_tests_against_a_named_reference_value(tmp_path):
     """``--reference``: a method's own setting (here 1.0) is the row the others are paired with;
     a count of values that does not match the keys is a one-line error."""
-    import gzip
-    import json
-
-    from conftest import load_runner
-
     runner = load_runner("variant_table")
 
     recs = []
@@ -61,11 +58,10 @@ def test_runner_tests_against_a_named_reference_value(tmp_path):
             r = _rec(f"office_{i}", 1, 0, i < wins)
             r["config"]["memory"] = {"movers": {"max_age_s": age}}
             recs.append(r)
-    path = tmp_path / "records.jsonl.gz"
-    with gzip.open(path, "wt") as f:
-        f.writelines(json.dumps(r) + "\n" for r in recs)
+    path = write_archive(recs, tmp_path / "records.jsonl.gz")
     assert runner.main([str(path), "--key", "memory.movers.max_age_s", "--reference", "1.0", "--out", str(tmp_path)]) == 0
     md = (tmp_path / "variant_table.md").read_text()
     assert "| m | office | ideal | 1.0 | 4 |" in md and "| reference |" in md and "| 0 / 1 (4) | 1.000 |" in md
-    with pytest.raises(SystemExit):
+    with pytest.raises(SystemExit) as bad:
         runner.main([str(path), "--key", "memory.movers.max_age_s", "--reference", "1.0,2", "--out", str(tmp_path)])
+    assert bad.value.code == 2
