@@ -7,7 +7,9 @@ The fast engine's core (:class:`odg.policy.fast_unet._Core`: the U-Net as GEMMs)
 with ``torch.onnx.export(dynamo=True)`` (the TorchScript exporter cannot export ``unfold``) and
 run by ONNX Runtime's CPU provider at three graph-optimisation levels and by OpenVINO's CPU plugin
 (f32, ``odg.policy.openvino_unet``), one thread each; the official conv graph (the eager
-``ConditionalUnet1D``) is exported and run the same way. Calls
+``ConditionalUnet1D``) is exported and run the same way. The network after its FiLM GEMM (what
+the OpenVINO engine runs per denoising step) is timed both exported and built channels last
+(``odg.policy.openvino_graph``, the engine's graph). Calls
 are interleaved round-robin (``bench_step._interleaved``), so a machine that slows down slows
 every entry alike; ratios are against the fast core. Needs ``onnxruntime`` and ``onnxscript``
 (``pip install onnxruntime onnxscript``; not dependencies of odg); OpenVINO's entries run where
@@ -46,6 +48,15 @@ class _Official(torch.nn.Module):
 
     def forward(self, sample, timestep, cond):
         return self.unet(sample, timestep, global_cond=cond)
+
+
+class _Body(torch.nn.Module):
+    def __init__(self, core):
+        super().__init__()
+        self.core = core
+
+    def forward(self, sample, film):
+        return self.core.body(sample, film)
 
 
 def _onnx(module, args, names, dynamo: bool) -> bytes:
@@ -104,17 +115,28 @@ def main(argv=None) -> int:
     if importlib.util.find_spec("openvino") is not None:
         import openvino
 
+        from odg.policy.openvino_graph import body_model
         from odg.policy.openvino_unet import openvino_model
 
         versions["openvino"] = openvino.__version__
         for name, graph, feed in (("openvino GEMMs", gemm_onnx, core), ("openvino official convs", conv_onnx, official)):
             req = openvino_model(graph).create_infer_request()
             entries[name] = (lambda r=req, f=feed: r.infer(f), lambda r=req, f=feed: np.array(r.infer(f)[0]))
+        # the network after its FiLM GEMM (what the engine runs per denoising step): the GEMM
+        # graph exported through ONNX against the one built channels last (odg.policy.openvino_graph)
+        film = gemm.core.film(temb, cond)
+        body_feed = {"sample": x.numpy(), "film": film.numpy()}
+        body_onnx = _onnx(_Body(gemm.core), (x, film), list(body_feed), dynamo=True)
+        for name, graph in (("openvino body, exported", body_onnx),
+                            ("openvino body, built (the engine)", body_model(gemm.core, *x.shape[:2]))):
+            req = openvino_model(graph).create_infer_request()
+            entries[name] = (lambda r=req: r.infer(body_feed), lambda r=req: np.array(r.infer(body_feed)[0]))
     with torch.no_grad():
         diffs = {k: float(np.abs(out() - ref).max()) for k, (_, out) in entries.items()}
         ms = _interleaved({k: fn for k, (fn, _) in entries.items()}, a.repeats)
     base = ms["fast (TorchScript GEMMs)"]
-    print(f"\none U-Net forward (8 samples), median of {a.repeats} interleaved calls")
+    print(f"\none U-Net forward (8 samples), median of {a.repeats} interleaved calls (the 'body' entries: "
+          "the network after its FiLM GEMM, which the engines compute once per context)")
     print(f"  {'runtime':40s} {'ms':>8s} {'/ fast':>7s}  max|diff| vs eager")
     for k in entries:
         print(f"  {k:40s} {ms[k]:8.3f} {ms[k] / base:7.3f}  {diffs[k]:.1e}")

@@ -131,11 +131,13 @@ def test_unknown_engine_is_a_one_line_error(small_model):
 @pytest.mark.parametrize("engine, runtime", [("onnx", "onnxruntime"), ("openvino", "openvino")])
 def test_runtime_engine_equals_the_fast_one_to_rounding(small_model, tmp_path, monkeypatch, engine, runtime):
     pytest.importorskip(runtime)
-    pytest.importorskip("onnxscript")
+    if engine == "onnx":
+        pytest.importorskip("onnxscript")
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))  # the export cache: made here, then read back
     eng = make_engine(small_model, engine)
     again = make_engine(small_model, engine)
-    assert len(list((tmp_path / "odg" / "onnx").glob("*.onnx"))) == 1
+    # ONNX Runtime runs an exported graph, cached on disk; OpenVINO's graph is built from the weights
+    assert len(list((tmp_path / "odg" / "onnx").glob("*.onnx"))) == (1 if engine == "onnx" else 0)
     fast = make_engine(small_model, "fast")
     with torch.no_grad():
         for k in (9, 3, 0):
@@ -153,7 +155,6 @@ def test_openvino_film_rows_do_not_depend_on_what_ran_before(small_model, tmp_pa
     output is the same in a fresh engine and in one that served other contexts first (a sweep
     worker runs many episodes)."""
     pytest.importorskip("openvino")
-    pytest.importorskip("onnxscript")
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     used, fresh = make_engine(small_model, "openvino"), make_engine(small_model, "openvino")
     a, c = _inputs(small_model, seed=1)
@@ -164,3 +165,12 @@ def test_openvino_film_rows_do_not_depend_on_what_ran_before(small_model, tmp_pa
         for k in (3, 7):
             assert torch.equal(used("noise_pred_net", sample=b, timestep=torch.tensor(k), global_cond=d),
                                fresh("noise_pred_net", sample=b, timestep=torch.tensor(k), global_cond=d))
+
+
+def test_openvino_refuses_an_upsampling_it_cannot_build_in_one_line(small_model, monkeypatch):
+    pytest.importorskip("openvino")
+    from odg.policy import fast_unet
+
+    monkeypatch.setattr(fast_unet._Upsample, "supports", staticmethod(lambda conv: False))
+    with pytest.raises(OdgError, match="policy.engine=openvino: this U-Net's upsampling .* use policy.engine=fast"):
+        make_engine(small_model, "openvino")

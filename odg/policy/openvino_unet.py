@@ -1,8 +1,9 @@
 """The fast engine's U-Net (:mod:`odg.policy.fast_unet`) run by OpenVINO (``policy.engine=openvino``).
 
-* **The graph**: the fast engine's GEMM network after its FiLM GEMM (``_Core.body``), exported to
-  ONNX as :mod:`odg.policy.onnx_unet` exports (same exporter, same on-disk cache), compiled by
-  OpenVINO's CPU plugin on one thread.
+* **The graph**: the fast engine's GEMM network after its FiLM GEMM (``_Core.body``), built from
+  its weights as an OpenVINO graph in the layout a GEMM wants (:mod:`odg.policy.openvino_graph`:
+  no transposes, OpenVINO's own MVN and Mish; measured 0.77x the time of the same network exported
+  through ONNX), compiled by OpenVINO's CPU plugin on one thread.
 * **The FiLM rows once per context**: every residual block's FiLM condition depends only on the
   timestep and the context, not on the noisy sample, so the rows of all ``FILM_STEPS`` timesteps
   are one GEMM when a new context arrives (once per control cycle), not one per denoising step.
@@ -17,19 +18,17 @@
 
 Equal to the eager model to float rounding (``tests/test_policy_engine.py``); measured side by
 side with the other runtimes in ``benchmarks/bench_runtimes.py`` and ``bench_step.py``
-(docs/performance.md). OpenVINO is optional: ``pip install openvino onnxscript`` (the
-``openvino`` extra).
+(docs/performance.md). OpenVINO is optional: ``pip install openvino`` (the ``openvino`` extra).
 """
 
 from __future__ import annotations
 
 import numpy as np
 import torch
-from torch import nn
 
 from odg.errors import OdgError
 from odg.policy.fast_unet import GemmUnet1D
-from odg.policy.onnx_unet import exported
+from odg.policy.openvino_graph import body_model, supported
 
 __all__ = ["FILM_STEPS", "OpenVinoUnet1D", "openvino_model"]
 
@@ -43,22 +42,15 @@ FILM_STEPS = 10  # NoMaD's DDPM timesteps (conf/policy num_diffusion_iters): the
 _CONFIG = {"INFERENCE_PRECISION_HINT": "f32", "PERFORMANCE_HINT": "LATENCY", "NUM_STREAMS": 1, "ENABLE_CPU_PINNING": False}
 
 
-def openvino_model(model_bytes: bytes, threads: int = 1):
-    """``model_bytes`` (an ONNX graph) compiled for OpenVINO's CPU plugin on ``threads`` threads."""
+def openvino_model(model, threads: int = 1):
+    """``model`` (an ``openvino.Model``, or an ONNX graph's bytes) compiled for OpenVINO's CPU
+    plugin on ``threads`` threads."""
     import openvino as ov
 
     core = ov.Core()
-    return core.compile_model(core.read_model(model=model_bytes, weights=b""), "CPU",
-                              {**_CONFIG, "INFERENCE_NUM_THREADS": int(threads)})
-
-
-class _Body(nn.Module):
-    def __init__(self, core: nn.Module) -> None:
-        super().__init__()
-        self.core = core
-
-    def forward(self, sample: torch.Tensor, film: torch.Tensor) -> torch.Tensor:
-        return self.core.body(sample, film)
+    if isinstance(model, bytes):
+        model = core.read_model(model=model, weights=b"")
+    return core.compile_model(model, "CPU", {**_CONFIG, "INFERENCE_NUM_THREADS": int(threads)})
 
 
 class _OvCall:
@@ -86,18 +78,19 @@ class OpenVinoUnet1D(GemmUnet1D):
 
     def __init__(self, unet, num_samples: int = 8, horizon: int = 8) -> None:
         try:
-            import onnxscript  # noqa: F401
             import openvino  # noqa: F401
-        except ImportError as e:
-            raise OdgError(f"policy.engine=openvino needs OpenVINO: pip install openvino onnxscript ({e.name} missing)") from None
+        except ImportError:
+            raise OdgError("policy.engine=openvino needs OpenVINO: pip install openvino") from None
         self._film_cond: torch.Tensor | None = None
         self._films: torch.Tensor | None = None
         super().__init__(unet, num_samples=num_samples, horizon=horizon)
 
     def _deployment(self, example: tuple) -> _OvCall:
-        film = torch.zeros(1, self.core.film_w.shape[1], dtype=self.core.film_w.dtype)
-        graph = exported(_Body(self.core), (torch.zeros_like(example[0]), film), ["sample", "film"])
-        return _OvCall(openvino_model(graph), ("sample", "film"))
+        if not supported(self.core):
+            raise OdgError("policy.engine=openvino: this U-Net's upsampling is not a ConvTranspose1d(k=4, stride 2, "
+                           "padding 1) with a bias; use policy.engine=fast")
+        num_samples, horizon, _ = example[0].shape
+        return _OvCall(openvino_model(body_model(self.core, num_samples, horizon)), ("sample", "film"))
 
     def _deployed(self, sample: torch.Tensor, k: int, cond: torch.Tensor) -> torch.Tensor:
         return self.traced(sample, self._film(k, cond))
