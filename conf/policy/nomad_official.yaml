@@ -5,4 +5,4 @@ checkpoint: ???
 num_samples: 8
 num_diffusion_iters: 10
 threads: 1
-engine: fast     # fast (U-Net as GEMMs, equal to ~1e-6) | exact (traced, bit-identical to eager) | eager | onnx (fast in ONNX Runtime) | openvino (fast in OpenVINO)
+engine: fast     # fast (U-Net as GEMMs, equal to ~1e-6) | exact (traced, bit-identical to eager) | eager | onnx (fast in ONNX Runtime) | openvino (fast built in OpenVINO)

@@ -8,4 +8,4 @@ checkpoint: ${odg_asset:nomad_sim_v10.pth}
 num_samples: 8
 num_diffusion_iters: 10
 threads: 1       # one torch thread per episode: parallelism comes from the launcher's workers
-engine: fast     # fast (U-Net as GEMMs, equal to ~1e-6) | exact (traced, bit-identical to eager) | eager | onnx (fast in ONNX Runtime) | openvino (fast in OpenVINO)
+engine: fast     # fast (U-Net as GEMMs, equal to ~1e-6) | exact (traced, bit-identical to eager) | eager | onnx (fast in ONNX Runtime) | openvino (fast built in OpenVINO)

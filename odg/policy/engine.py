@@ -13,8 +13,8 @@ convention (``engine("noise_pred_net", sample=..., timestep=..., global_cond=...
 * ``eager``: the modules as they are (the reference);
 * ``onnx``: ``fast`` with its U-Net run by ONNX Runtime (:mod:`odg.policy.onnx_unet`; optional
   dependency);
-* ``openvino``: ``fast`` with the same exported U-Net run by OpenVINO at f32
-  (:mod:`odg.policy.openvino_unet`; optional dependency).
+* ``openvino``: ``fast`` with its U-Net built from the same weights as an OpenVINO graph and run
+  at f32 (:mod:`odg.policy.openvino_unet`, :mod:`odg.policy.openvino_graph`; optional dependency).
 
 Measured and left alone (figures in ``benchmarks/README.md``): ``torch.jit.optimize_for_inference``
 (conv/add fusion; not bit-exact, no faster here) and trimming kernel taps that only meet zero

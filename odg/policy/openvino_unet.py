@@ -2,7 +2,7 @@
 
 * **The graph**: the fast engine's GEMM network after its FiLM GEMM (``_Core.body``), built from
   its weights as an OpenVINO graph in the layout a GEMM wants (:mod:`odg.policy.openvino_graph`:
-  no transposes, OpenVINO's own MVN and Mish; measured 0.77x the time of the same network exported
+  no transposes, OpenVINO's own MVN and Mish; measured 0.79x the time of the same network exported
   through ONNX), compiled by OpenVINO's CPU plugin on one thread.
 * **The FiLM rows once per context**: every residual block's FiLM condition depends only on the
   timestep and the context, not on the noisy sample, so the rows of all ``FILM_STEPS`` timesteps
