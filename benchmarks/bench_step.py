@@ -22,7 +22,9 @@ one users run, beside the full-size model's. Last line, for scripts:
 ``ratio cycle/official=<x> guidance_overhead=<y> sim_ratio=<z>`` (default engine; x, y: full-size
 model, z: the shipped checkpoint). Every printed figure also goes to ``--json`` (``benchmarks/_results.py``):
 ``figures.simulator`` (render, physics), ``figures.models.{full,sim}`` (official step, BEV +
-selection, PD, and per engine: encode, sampling, cycle, ratio, guidance overhead, max |diff|) and
+selection, PD, the guidance hook's own time, and per engine: encode, sampling, cycle, ratio,
+guidance overhead (guided over unguided sampling, less one) and the hook's own time over the
+unguided sampling (the same cost measured directly, steadier on a noisy machine), max |diff|) and
 ``figures.summary`` (the last two lines).
 """
 
@@ -191,14 +193,26 @@ def bench(model, label, repeats, frames, scene, engines):
             f"{name}/sample_goal": (enc, lambda runner=runner: runner.act(g, gg.bind(target), gg.guide_steps)),
             f"{name}/cycle": cycle,
         })
+    a_k = torch.rand(8, 8, 2, generator=torch.Generator().manual_seed(3)) * 2 - 1
+
+    def hook(guidance):  # the sampler's guided iterations, without the network: the hook's own cost
+        bound = guidance.bind(target)
+        for _ in range(guidance.guide_steps):
+            with torch.inference_mode(False):
+                bound.apply(a_k.clone())
+
+    fns["hook_direction"] = lambda: hook(dg)
+    fns["hook_goal"] = lambda: hook(gg)
     fns["bev_select"] = lambda: scene.bev_select(target.direction)
     fns["pd"] = lambda: pd_control(np.array([0.5, 0.1]), dt=0.25, max_v=0.31, max_w=1.9)
     t = _interleaved(fns, repeats)
-    res = {"official_step": t["official_step"], "bev_select": t["bev_select"], "pd": t["pd"]}
+    res = {"official_step": t["official_step"], "bev_select": t["bev_select"], "pd": t["pd"],
+           "hook_direction": t["hook_direction"], "hook_goal": t["hook_goal"]}
     print(f"\n[{label}]  official explore.py step (replica): {res['official_step']:.2f} ms; "
-          f"BEV + selection {t['bev_select']:.2f} ms, PD {t['pd'] * 1e3:.1f} us")
+          f"BEV + selection {t['bev_select']:.2f} ms, PD {t['pd'] * 1e3:.1f} us; the guidance hook itself "
+          f"({dg.guide_steps} steps): direction {t['hook_direction']:.2f} ms, goal {t['hook_goal']:.2f} ms")
     print(f"  {'engine':8s} {'encode':>8s} {'unguided':>9s} {'direction':>9s} {'goal':>8s} "
-          f"{'cycle':>8s} {'ratio':>6s} {'guid.ovh':>8s}  max|diff| vs official")
+          f"{'cycle':>8s} {'ratio':>6s} {'guid.ovh':>8s} {'hook':>6s}  max|diff| vs official")
     for name in engines:
         r = {k.split("/", 1)[1]: v for k, v in t.items() if k.startswith(name + "/")}
         r["bev_select"], r["pd"], r["max_diff"] = t["bev_select"], t["pd"], diffs[name]
@@ -207,9 +221,13 @@ def bench(model, label, repeats, frames, scene, engines):
         r["ratio"] = float(np.median(raw[f"{name}/cycle"] / raw["official_step"]))
         r["guidance_overhead"] = max(
             float(np.median(raw[f"{name}/sample_{g}"] / raw[f"{name}/sample_unguided"])) - 1.0 for g in ("direction", "goal"))
+        # the hook's own time over the unguided sampling: the same overhead measured directly, not
+        # as the difference of two medians ~30x larger than it (which a noisy machine swamps)
+        r["hook_fraction"] = max(t["hook_direction"], t["hook_goal"]) / r["sample_unguided"]
         res[name] = r
         print(f"  {name:8s} {r['encode']:8.2f} {r['sample_unguided']:9.2f} {r['sample_direction']:9.2f} "
-              f"{r['sample_goal']:8.2f} {r['cycle']:8.2f} {r['ratio']:6.3f} {r['guidance_overhead']:8.3f}  {diffs[name]:.1e}")
+              f"{r['sample_goal']:8.2f} {r['cycle']:8.2f} {r['ratio']:6.3f} {r['guidance_overhead']:8.3f} "
+              f"{r['hook_fraction']:6.3f}  {diffs[name]:.1e}")
     return res
 
 
@@ -242,6 +260,7 @@ def _model_figures(res, label, model, engines) -> dict:
         "official_step_ms": res["official_step"],
         "bev_select_ms": res["bev_select"],
         "pd_us": res["pd"] * 1e3,
+        "guidance_hook_ms": {"direction": res["hook_direction"], "goal": res["hook_goal"]},
         "engines": {},
     }
     for name in engines:
@@ -254,6 +273,7 @@ def _model_figures(res, label, model, engines) -> dict:
             "cycle_ms": r["cycle"],
             "ratio_cycle_over_official": r["ratio"],
             "guidance_overhead_fraction": r["guidance_overhead"],
+            "guidance_hook_fraction": r["hook_fraction"],
             "max_abs_diff_vs_official": r["max_diff"],
         }
     return out
@@ -321,7 +341,9 @@ def main(argv=None) -> int:
           f"full-size random weights: {d['ratio']:.3f}")
     best = min(engines, key=lambda e: sim[e]["ratio"])
     print(f"fastest engine here, the shipped checkpoint: {best}, cycle/official = {sim[best]['ratio']:.3f} "
-          f"(full-size: {full[best]['ratio']:.3f}; target <= 0.25)")
+          f"(full-size: {full[best]['ratio']:.3f}; target <= 0.25); the guidance hook "
+          f"{sim[best]['hook_fraction']:.3f} of its unguided sampling (full-size {full[best]['hook_fraction']:.3f}; "
+          f"target <= 0.05)")
     print(f"sensors=realistic: {sim_stage['sensors']:.2f} ms per cycle = {sim_stage['sensors'] / s['cycle']:.3f} "
           f"of the shipped checkpoint's {DEFAULT_ENGINE} cycle (target <= 0.05)")
     print(f"localizer=map: {sim_stage['localize']:.2f} ms per match, every 4th cycle: {sim_stage['localize'] / 4 / s['cycle']:.3f} "
