@@ -174,3 +174,29 @@ def test_openvino_refuses_an_upsampling_it_cannot_build_in_one_line(small_model,
     monkeypatch.setattr(fast_unet._Upsample, "supports", staticmethod(lambda conv: False))
     with pytest.raises(OdgError, match="policy.engine=openvino: this U-Net's upsampling .* use policy.engine=fast"):
         make_engine(small_model, "openvino")
+
+
+@pytest.mark.parametrize("scale, horizon, down_dims", [(False, 8, (16, 32, 64)), (True, 8, (16, 32, 64)),
+                                                         (True, 16, (16, 32)), (False, 4, (16, 32, 64))])
+def test_openvino_graph_equals_the_gemm_body(scale, horizon, down_dims):
+    """The channels-last graph against the fast core's body, on FiLM with and without scale, on
+    levels long enough for unfold only (16 steps, 2 levels), dense ones, and an upsampling from
+    one step (4 steps, 3 levels)."""
+    pytest.importorskip("openvino")
+    from odg.policy.fast_unet import _Core
+    from odg.policy.openvino_graph import body_model
+    from odg.policy.openvino_unet import openvino_model
+    from odg.policy.unet1d import ConditionalUnet1D
+
+    torch.manual_seed(4)
+    unet = ConditionalUnet1D(2, global_cond_dim=12, diffusion_step_embed_dim=8, down_dims=down_dims,
+                             cond_predict_scale=scale).eval()
+    core = _Core(unet, horizon).eval()
+    x = torch.randn(5, horizon, 2)
+    film = torch.randn(1, sum(core.film_sizes))
+    with torch.no_grad():
+        ref = core.body(x, film).numpy()
+    req = openvino_model(body_model(core, 5, horizon)).create_infer_request()
+    out = req.infer({"sample": x.numpy(), "film": film.numpy()})[0]
+    assert out.shape == ref.shape
+    assert np.allclose(out, ref, atol=1e-5, rtol=1e-5), float(np.abs(out - ref).max())
