@@ -56,7 +56,7 @@ def openvino_model(model, threads: int = 1):
 class _OvCall:
     """One infer request, its input buffers bound once: each call copies the small inputs into the
     request's own tensors and runs it without argument dispatch (OpenVINO's dispatcher costs
-    ~0.3 ms per call, 7 % of the forward)."""
+    ~0.3 ms per call)."""
 
     def __init__(self, compiled, names: tuple[str, ...]) -> None:
         self.request = compiled.create_infer_request()
