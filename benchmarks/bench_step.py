@@ -222,7 +222,7 @@ def bench(model, label, repeats, frames, scene, engines):
         r["guidance_overhead"] = max(
             float(np.median(raw[f"{name}/sample_{g}"] / raw[f"{name}/sample_unguided"])) - 1.0 for g in ("direction", "goal"))
         # the hook's own time over the unguided sampling: the same overhead measured directly, not
-        # as the difference of two medians ~30x larger than it (which a noisy machine swamps)
+        # as the difference of two medians tens of times larger than it (which a noisy machine swamps)
         r["hook_fraction"] = max(t["hook_direction"], t["hook_goal"]) / r["sample_unguided"]
         res[name] = r
         print(f"  {name:8s} {r['encode']:8.2f} {r['sample_unguided']:9.2f} {r['sample_direction']:9.2f} "

@@ -23,7 +23,9 @@ import numpy as np
 import torch
 from torch import nn
 
-__all__ = ["body_model", "supported"]
+from odg.errors import OdgError
+
+__all__ = ["body_model"]
 
 
 def _ops():
@@ -41,13 +43,6 @@ def _const(a) -> object:
 
 def _i64(v) -> object:
     return _ops().constant(np.asarray(v, dtype=np.int64))
-
-
-def supported(core: nn.Module) -> bool:
-    """Whether every upsampling layer of ``core`` is the fast engine's GEMM form."""
-    from odg.policy.fast_unet import _Upsample
-
-    return all(isinstance(u, (_Upsample, nn.Identity)) for u in core.up_sample)
 
 
 def _conv(x, conv, length: int):
@@ -121,9 +116,12 @@ def body_model(core: nn.Module, num_samples: int, horizon: int):
     ``film`` (1, sum of the blocks' FiLM widths), output ``eps`` (num_samples, horizon, A)."""
     import openvino as ov
 
+    from odg.policy.fast_unet import _Upsample
+
+    if not all(isinstance(u, (_Upsample, nn.Identity)) for u in core.up_sample):
+        raise OdgError("policy.engine=openvino: this U-Net's upsampling is not a ConvTranspose1d(k=4, stride 2, "
+                       "padding 1) with a bias; use policy.engine=fast")
     ops = _ops()
-    if not supported(core):
-        raise ValueError("an upsampling layer outside the fast engine's GEMM form")
     action_dim = core.final_proj.b.numel()
     sample = ops.parameter([num_samples, horizon, action_dim], np.float32, name="sample")
     film_in = ops.parameter([1, sum(core.film_sizes)], np.float32, name="film")

@@ -28,7 +28,7 @@ import torch
 
 from odg.errors import OdgError
 from odg.policy.fast_unet import GemmUnet1D
-from odg.policy.openvino_graph import body_model, supported
+from odg.policy.openvino_graph import body_model
 
 __all__ = ["FILM_STEPS", "OpenVinoUnet1D", "openvino_model"]
 
@@ -86,9 +86,6 @@ class OpenVinoUnet1D(GemmUnet1D):
         super().__init__(unet, num_samples=num_samples, horizon=horizon)
 
     def _deployment(self, example: tuple) -> _OvCall:
-        if not supported(self.core):
-            raise OdgError("policy.engine=openvino: this U-Net's upsampling is not a ConvTranspose1d(k=4, stride 2, "
-                           "padding 1) with a bias; use policy.engine=fast")
         num_samples, horizon, _ = example[0].shape
         return _OvCall(openvino_model(body_model(self.core, num_samples, horizon)), ("sample", "film"))
 
