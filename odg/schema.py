@@ -133,6 +133,7 @@ RULES: list[tuple[str, str, str]] = [
     ("replanner.skip_dynamic", "bool", ""),  # do not mark into M what appeared on floor seen before
     ("replanner.skip_tall", "bool", ""),  # do not mark into M where an obstacle was seen tall (a person)
     ("replanner.skip_structure", "bool", ""),  # do not mark into M beside M's own walls and furniture
+    ("replanner.blocked_ahead_m", "float > 0 | null", "m"),  # replan when the route ahead crosses a mark
     # ---------------------------------------------------------------- localizer (conf/localizer/map.yaml)
     ("localizer.period", "int >= 1", "cycles"),  # odg/mapping/map_localization.py: cycles between matches
     ("localizer.window_m", "float > 0", "m"),

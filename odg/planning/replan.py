@@ -49,6 +49,12 @@ returns None, so the paper's loop follows its one plan. The interface is :class:
   walks off out of view otherwise stays in M where they stood, and the next replan goes round
   the far side; a person who stays is still in the BEV, so the selector and the yield keep off
   them, and a second stall there closes the passage (``repeat_block_m``).
+* ``blocked_ahead_m`` (off by default): a third trigger, **blocked**: the current route, from
+  ``clear_start_m`` to ``clear_start_m + blocked_ahead_m`` past the robot's progress, passes within
+  the robot radius of a marked cell (the planner's lethal zone: the route is no longer one the
+  planner would draw). Nav2's behaviour tree replans on the same test (``IsPathValid``); without
+  it the robot learns a route is blocked only from the stall, ``stall_s`` after its last
+  progress, when the detour may no longer fit the time left.
 * ``skip_structure`` (off by default; ``marks="seen"``): cells within two cells of M's walls and
   furniture (any cell not FREE) are not marked. M already holds those obstacles; a mark beside
   them, a cell off by the two rasters' half-cell jitter and dilated by ``mark_radius_m``, only
@@ -173,6 +179,7 @@ class OnboardReplanner:
         skip_dynamic: bool = False,
         skip_tall: bool = False,
         skip_structure: bool = False,
+        blocked_ahead_m: float | None = None,
     ) -> None:
         for name, v in (("stall_s", stall_s), ("no_heading_s", no_heading_s)):
             if not v > 0:
@@ -186,6 +193,8 @@ class OnboardReplanner:
             raise OdgError(f"replanner.marks must be one of {', '.join(MARKS)}, got {marks!r}")
         if repeat_block_m is not None and not repeat_block_m > 0:
             raise OdgError(f"replanner.repeat_block_m must be > 0 (or null: off), got {repeat_block_m}")
+        if blocked_ahead_m is not None and not blocked_ahead_m > 0:
+            raise OdgError(f"replanner.blocked_ahead_m must be > 0 (or null: off), got {blocked_ahead_m}")
         if not block_len_m > 0:
             raise OdgError(f"replanner.block_len_m must be > 0, got {block_len_m}")
         if max_range_m is not None and not max_range_m > 0:
@@ -204,6 +213,8 @@ class OnboardReplanner:
         self.skip_dynamic = bool(skip_dynamic)
         self.skip_tall = bool(skip_tall)
         self.skip_structure = bool(skip_structure)
+        self.blocked_ahead_m = None if blocked_ahead_m is None else float(blocked_ahead_m)
+        self._robot_radius = float(robot_radius)
         self.events: list[ReplanEvent] = []
         self._grid: OccupancyGrid | None = None
 
@@ -248,7 +259,36 @@ class OnboardReplanner:
             return "stall"
         if self._fallback_since is not None and t_s - self._fallback_since >= self.no_heading_s - 1e-9:
             return "no_heading"
+        if self.blocked_ahead_m is not None and self.route_blocked():
+            return "blocked"
         return None
+
+    def route_blocked(self) -> bool:
+        """Whether the route ahead (``clear_start_m`` to ``clear_start_m + blocked_ahead_m`` past
+        the progress) passes within the robot radius of a marked or closed cell."""
+        tr = self._tracker
+        lo = tr.progress_m + self.clear_start_m
+        hi = min(lo + (self.blocked_ahead_m or 0.0), float(tr.arc_m[-1]))
+        if hi <= lo or not (self._marks.any() or self._blocked.any()):
+            return False
+        s = np.arange(lo, hi, self._grid.resolution / 2)
+        xy = np.stack([np.interp(s, tr.arc_m, tr.points[:, 0]), np.interp(s, tr.arc_m, tr.points[:, 1])], axis=-1)
+        row, col = self._grid.world_to_cell(xy)
+        inside = (row >= 0) & (row < self._grid.shape[0]) & (col >= 0) & (col < self._grid.shape[1])
+        row, col = row[inside], col[inside]
+        if not len(row):
+            return False
+        k = int(np.ceil(self._robot_radius / self._grid.resolution))
+        r0, r1 = max(int(row.min()) - k, 0), int(row.max()) + k + 1
+        c0, c1 = max(int(col.min()) - k, 0), int(col.max()) + k + 1
+        window = (self.updated_grid().grid[r0:r1, c0:c1] == OCCUPIED) & ~(self._grid.grid[r0:r1, c0:c1] == OCCUPIED)
+        if not window.any():
+            return False
+        rr, cc = np.nonzero(window)
+        # the planner's lethal test (odg.planning.global_planner.inflated_costmap): the clearance,
+        # cell-centre distance less half a cell, below the robot radius
+        d = np.hypot(rr[None, :] + r0 - row[:, None], cc[None, :] + c0 - col[:, None]) - 0.5
+        return bool((d * self._grid.resolution < self._robot_radius).any())
 
     def mark(self, bev: BEVGrid, pose) -> int:
         """Accumulate the BEV's obstacle cells seen from ``pose``; returns how many cells it held."""
