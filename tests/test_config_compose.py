@@ -31,6 +31,7 @@ METHODS = {
     "odg_plus_geo": (DIRECTION, "odg.selection.geodesic.GeodesicSelector", ("aligned", "selected")),
     "odg_safe": (DIRECTION, "odg.selection.geodesic.GeodesicSelector", ("aligned", "selected")),  # docs/safety.md
     "odg_people": (DIRECTION, "odg.selection.geodesic.GeodesicSelector", ("aligned", "selected")),  # docs/safety.md
+    "odg_people_ahead": (DIRECTION, "odg.selection.geodesic.GeodesicSelector", ("aligned", "selected")),  # docs/safety.md
     "mppi": ("odg.guidance.base.NoGuidance", PASS, ("first", "sample")),  # + local_planner=mppi: no policy
 }
 

@@ -228,11 +228,65 @@ def test_a_stall_repeated_at_one_place_closes_that_passage(repeat_block_m):
         assert rp.onboard_obstacles_xy().shape == (0, 2)  # a closed passage is no seen obstacle
 
 
+def _box(cx, cy, pose, half=0.05):
+    """BEV obstacle points of a small box centred at world (cx, cy), seen from ``pose`` (yaw 0)."""
+    return [(cx - pose[0] + dx, cy - pose[1] + dy) for dx in np.arange(-half, half, RES) + 0.01
+            for dy in np.arange(-half, half, RES) + 0.01]
+
+
+def test_a_route_blocked_ahead_triggers_a_replan_before_any_stall():
+    grid = free_room()
+    seg = straight(grid)
+    pose = np.array([1.0, 1.2, 0.0])
+    bev = bev_with(_box(2.5, 1.2, pose), inflate_m=0.22)  # a 0.1 m box on the route, 1.5 m ahead
+    calls = []
+    rp = _replanner(grid, seg, calls, stall_s=6.0, blocked_ahead_m=2.0)
+    new = rp.observe(pose, bev, False, 0.0)
+    assert new is not None and [e.reason for e in rp.events] == ["blocked"] and rp.events[0].ok
+    box_xy = rp.onboard_obstacles_xy()
+    d = np.hypot(*(new.points[:, None, :] - box_xy[None]).transpose(2, 0, 1)).min()
+    assert d >= R  # the new route keeps the planner's clearance: it is not blocked itself
+    assert not rp.route_blocked()
+    off = _replanner(grid, seg, [], stall_s=6.0)  # off (the default): only the stall replans
+    assert all(off.observe(pose, bev, False, k * 0.25) is None for k in range(24))
+    assert off.observe(pose, bev, False, 6.0) is not None and off.events[0].reason == "stall"
+
+
+def test_blocked_looks_only_blocked_ahead_m_along_the_route_and_within_the_robot_radius():
+    grid = free_room()
+    seg = straight(grid)
+    pose = np.array([1.0, 1.2, 0.0])
+    near = _replanner(grid, seg, [], stall_s=6.0, blocked_ahead_m=1.0, mark_radius_m=0.0)
+    # the route is looked at from 0.8 to 1.8 m of its 3 m (x = 1.3 .. 2.3); the box (x = 2.45 ..
+    # 2.55) is 0.175 m clear of the last route cell (centres 0.2 m apart), beyond the robot radius
+    assert near.observe(pose, bev_with(_box(2.5, 1.2, pose), inflate_m=0.22), False, 0.0) is None
+    moved = np.array([1.5, 1.2, 0.0])  # 0.5 m on, the box is inside the lookahead
+    assert near.observe(moved, bev_with(_box(2.5, 1.2, moved), inflate_m=0.22), False, 0.25) is not None
+    beside = _replanner(grid, seg, [], stall_s=6.0, blocked_ahead_m=3.0, mark_radius_m=0.0)
+    bev = bev_with(_box(2.5, 1.2 + 0.3, pose), inflate_m=0.22)  # its edge 0.25 m beside the route
+    assert all(beside.observe(pose, bev, False, k * 0.25) is None for k in range(8))
+    assert not beside.route_blocked()
+
+
+def test_odg_people_ahead_is_odg_people_with_the_blocked_trigger():
+    from omegaconf import OmegaConf
+
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        ahead, people = (compose("config", overrides=[f"method={m}"]) for m in ("odg_people_ahead", "odg_people"))
+    a, b = (OmegaConf.to_container(c, resolve=False) for c in (ahead, people))
+    assert a["replanner"].pop("blocked_ahead_m") == 2.0 and "blocked_ahead_m" not in b["replanner"]  # chosen on val
+    assert a["method"].pop("name") == "odg_people_ahead" and b["method"].pop("name") == "odg_people"
+    assert a == b
+    assert build_parts(ahead).replanner.blocked_ahead_m == 2.0 and build_parts(people).replanner.blocked_ahead_m is None
+
+
 def test_bad_parameters_are_one_line():
     with pytest.raises(OdgError, match="replanner.repeat_block_m"):
         OnboardReplanner(repeat_block_m=0.0, robot_radius=R)
     with pytest.raises(OdgError, match="replanner.stall_s"):
         OnboardReplanner(stall_s=0, robot_radius=R)
+    with pytest.raises(OdgError, match="replanner.blocked_ahead_m"):
+        OnboardReplanner(blocked_ahead_m=0.0, robot_radius=R)
     with pytest.raises(OdgError, match="replanner.max_range_m"):
         OnboardReplanner(max_range_m=-1.0, robot_radius=R)
 

@@ -9,9 +9,9 @@
 # Three variants (1, 2, 3 m; the BEV and the replanner's marks reach 3 m), each on four val sets,
 # against the shipped odg_people's runs of the same episodes (docs/results/tracker_val/, max_age_s 3.0):
 #   python run.py -m +sweep=blocked_val hydra/launcher=joblib hydra.launcher.n_jobs=2                                          # A: 72 people val routes
-#   python run.py -m +sweep=blocked_val env=procgen_val_corner_dynamic path=2,3 hydra/launcher=joblib hydra.launcher.n_jobs=2  # B: 54 corner val routes with a person
-#   python run.py -m +sweep=blocked_val env=procgen_val seed=0 hydra/launcher=joblib hydra.launcher.n_jobs=2                   # C: 30 val routes, no person
-#   python run.py -m +sweep=blocked_val env=procgen_val_corner path=2,3 seed=0 hydra/launcher=joblib hydra.launcher.n_jobs=2   # D: 20 corner val routes, no person
+#   python run.py -m +sweep=blocked_val env=procgen_val_corner_dynamic path=2,3 sweep_name=blocked_val_corner_people hydra/launcher=joblib hydra.launcher.n_jobs=2  # B: 54 corner val routes with a person
+#   python run.py -m +sweep=blocked_val env=procgen_val seed=0 sweep_name=blocked_val_static hydra/launcher=joblib hydra.launcher.n_jobs=2                   # C: 30 val routes, no person
+#   python run.py -m +sweep=blocked_val env=procgen_val_corner path=2,3 seed=0 sweep_name=blocked_val_corner hydra/launcher=joblib hydra.launcher.n_jobs=2   # D: 20 corner val routes, no person
 # Rule, fixed before the run: a variant passes if (i) with a person, pooled over A and B (126;
 # shipped SR 116, 18 runs touching the person), the runs touching the person do not rise (<= 18),
 # the pooled SR does not fall (>= 116) and SR on A stays >= 0.90; and (ii) without a person, C and
