@@ -198,6 +198,13 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("randobs_fixed_people", ("--ci", "--reference", "odg_people"), also=("randobs_fixed_mppi",)),
     Tables("randobs_reseed_people", ("--ci", "--reference", "odg_people"),
            also=("randobs_reseed", "randobs_reseed_mppi")),
+    # odg_people_ahead on the reported sets, beside the archived rows of the same episodes
+    Tables("people_ahead/randobs", ("--ci", "--reference", "odg_people_ahead"), also=("people_randobs",)),
+    Tables("people_ahead/randobs_fixed", ("--ci", "--reference", "odg_people_ahead"),
+           also=("randobs_fixed_people", "randobs_fixed_mppi")),
+    Tables("people_ahead/reseed", ("--ci", "--reference", "odg_people_ahead"),
+           also=("randobs_reseed_people", "randobs_reseed", "randobs_reseed_mppi")),
+    Tables("people_ahead/procgen", ("--ci", "--reference", "odg_people_ahead"), also=("people_procgen",)),
     Tables("people_randobs/first", ("--ci", "--reference", "odg_people")),
     Tables("people_procgen/first", ("--ci", "--reference", "odg_people")),
     Tables("people_randobs/tracker_1s", ("--ci", "--reference", "odg_people")),
@@ -249,6 +256,10 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
               also=("procgen_val_people/seeds_shipped", "procgen_val_people/static_shipped",
                     "procgen_val_corner/people_quiet1.0_block0.5", "procgen_val_corner/people_dynamic_skipdyn_off")),
     Aggregate("tracker_val", "mover_contacts", ("mover_contacts.md",)),
+    Aggregate("blocked_val", "variant_table", ("variant_table.md",),  # beside the same val episodes' shipped runs
+              extra=("--key", "replanner.blocked_ahead_m", "--key", "memory.movers.max_age_s", "--methods", "odg_people",
+                     "--reference", "none,3.0"), also=("tracker_val",)),
+    Aggregate("blocked_val", "mover_contacts", ("mover_contacts.md",)),
     Aggregate("caution_drift", "variant_table", ("variant_table.md",),  # beside the same episodes' shipped runs
               extra=("--key", "localizer._target_", "--key", "memory.hidden_max_m", "--key", "memory.structure_m",
                      "--methods", "odg_people", "--compared-only"), also=("realistic_people/tracker_1s", "localizer")),

@@ -65,3 +65,18 @@ def test_runner_tests_against_a_named_reference_value(tmp_path):
     with pytest.raises(SystemExit) as bad:
         runner.main([str(path), "--key", "memory.movers.max_age_s", "--reference", "1.0,2", "--out", str(tmp_path)])
     assert bad.value.code == 2
+
+
+def test_runs_touching_a_person_show_where_a_group_had_one():
+    """The column appears when some group's routes had a person crossing; a group without one reads '–'."""
+    recs = []
+    for i in range(4):
+        r = _rec(f"office_{i}", 1, 0, True)
+        r["moving_obstacles"], r["moving_collisions"] = [{"name": "moving_0:person"}], int(i < 3)
+        recs.append(r)
+    recs.append(_rec("randobs", 1, 0, True))
+    rows = variant_rows(recs, ["localizer._target_"])
+    assert [(r["env"], r["people"], r["touching"]) for r in rows] == [("office", True, 3), ("randobs", False, 0)]
+    md = variant_markdown(rows)
+    assert "runs touching a person" in md and "0.00] | 3 | 1.000 |" in md and "0.00] | – | 1.000 |" in md
+    assert "runs touching a person" not in variant_markdown(variant_rows(recs[-1:], ["localizer._target_"]))

@@ -5,7 +5,8 @@ Records are grouped by method, env family (``procgen_val_3``: ``procgen_val``), 
 erred (the robustness sweep's factor and level; ``ideal`` without). Each row gives SR and CR with
 percentile-bootstrap 95 % CIs over layouts (:func:`odg.analysis.stats.cluster_bootstrap`; over
 the (layout, path) scenes for a family of one layout, as randobs), SPL,
-the pose error at the end (the odometry's distance from the true pose, median and largest), and,
+the pose error at the end (the odometry's distance from the true pose, median and largest), the
+runs touching a person (where any group had one crossing its route), and,
 against the row of the reference variant under the same sensors, the successes lost and gained
 over the same episodes (method, env, path, seed) and McNemar's exact p.
 """
@@ -67,6 +68,8 @@ def variant_rows(records: list[dict], keys: list[str], reference: tuple | None =
                          sr=cluster_bootstrap([float(r["success"]) for r in rs], envs),
                          cr=cluster_bootstrap([float(r["collided"]) for r in rs], envs),
                          spl=float(np.mean([r["spl"] for r in rs])), err_median=float(np.median(err)), err_max=max(err),
+                         people=any(r.get("moving_obstacles") for r in rs),
+                         touching=sum((r.get("moving_collisions") or 0) > 0 for r in rs),
                          lost=sum(a and not b for a, b in pairs), gained=sum(b and not a for a, b in pairs),
                          pairs=len(pairs), p=None if test is None else test.p_value))
     return rows
@@ -83,14 +86,18 @@ def variant_markdown(rows: list[dict]) -> str:
         return f"{e.mean:.2f} [{e.lo:.2f}, {e.hi:.2f}]" if np.isfinite(e.lo) else f"{e.mean:.2f}"
 
     keys = list(rows[0]["variant"]) if rows else []
-    head = ["method", "env", "sensors", *keys, "n", "SR [95 % CI]", "CR [95 % CI]", "SPL", "pose error at the end, median / max [m]",
+    people = any(r.get("people") for r in rows)
+    head = ["method", "env", "sensors", *keys, "n", "SR [95 % CI]", "CR [95 % CI]",
+            *(["runs touching a person"] if people else []), "SPL", "pose error at the end, median / max [m]",
             "vs reference: lost / gained (pairs)", "McNemar p"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         vs = "reference" if r["p"] is None and not r["lost"] and not r["gained"] and r["pairs"] == r["n"] else \
             f"{r['lost']} / {r['gained']} ({r['pairs']})"
         lines.append("| " + " | ".join([r["method"], r["env"], r["sensors"], *(_short(r["variant"][k]) for k in keys), str(r["n"]),
-                                        ci(r["sr"]), ci(r["cr"]), f"{r['spl']:.3f}",
+                                        ci(r["sr"]), ci(r["cr"]),
+                                        *([str(r["touching"]) if r.get("people") else "–"] if people else []),
+                                        f"{r['spl']:.3f}",
                                         f"{r['err_median']:.2f} / {r['err_max']:.2f}", vs,
                                         "" if r["p"] is None else f"{r['p']:.3f}"]) + " |")
     return "\n".join(lines) + "\n"
