@@ -174,6 +174,9 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
              also=(f"barn/{v}_jackal_box_seed1",)) for v in ("mapped", "unmapped")),
     *(Tables(f"barn/odg_people/{v}_{r}_seed0", ("--ci", "--reference", "odg_people"), also=(f"barn/{v}_{r}_seed0",))
       for v in ("mapped", "unmapped") for r in ("turtlebot4", "jackal_box")),
+    *(Tables(f"people_ahead/barn/{v}_{r}_seed0", ("--ci", "--reference", "odg_people_ahead"),
+             also=(f"barn/{v}_{r}_seed0", f"barn/odg_people/{v}_{r}_seed0"))
+      for v in ("mapped", "unmapped") for r in ("turtlebot4", "jackal_box")),
     *(Compare(f"barn/{v}_jackal_box_seed0/vs_jackal_disc.md", f"barn/{v}_jackal_seed0", f"barn/{v}_jackal_box_seed0",
               ("disc", "box")) for v in ("mapped", "unmapped")),
     Tables("randobs_safe", ("--ci",)),
@@ -205,6 +208,8 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("people_ahead/reseed", ("--ci", "--reference", "odg_people_ahead"),
            also=("randobs_reseed_people", "randobs_reseed", "randobs_reseed_mppi")),
     Tables("people_ahead/procgen", ("--ci", "--reference", "odg_people_ahead"), also=("people_procgen",)),
+    Tables("people_ahead/realistic", ("--ci", "--reference", "odg_people_ahead"),
+           also=("randobs_realistic", "realistic_people")),
     Tables("people_randobs/first", ("--ci", "--reference", "odg_people")),
     Tables("people_procgen/first", ("--ci", "--reference", "odg_people")),
     Tables("people_randobs/tracker_1s", ("--ci", "--reference", "odg_people")),
