@@ -87,9 +87,9 @@ def _outside(mask: np.ndarray, rows: np.ndarray, cols: np.ndarray) -> tuple[np.n
 
 @dataclass(frozen=True)
 class ReplanEvent:
-    """One replanning attempt: when (sim ``t_s``), why (``stall`` | ``no_heading``), from where,
-    how many onboard cells were marked in M so far, and the new path (None when planning failed,
-    then ``error`` says why)."""
+    """One replanning attempt: when (sim ``t_s``), why (``stall`` | ``no_heading`` | ``blocked``),
+    from where, how many onboard cells were marked in M so far, and the new path (None when
+    planning failed, then ``error`` says why)."""
 
     t_s: float
     reason: str
@@ -252,7 +252,7 @@ class OnboardReplanner:
 
     # ------------------------------------------------------------------ parts
     def trigger(self, t_s: float) -> str | None:
-        """``stall``, ``no_heading`` or None at sim time ``t_s`` (cooldown included)."""
+        """``stall``, ``no_heading``, ``blocked`` or None at sim time ``t_s`` (cooldown included)."""
         if self._last_attempt is not None and t_s - self._last_attempt < self.cooldown_s - 1e-9:
             return None
         if t_s - self._ref_t >= self.stall_s - 1e-9:
