@@ -266,16 +266,9 @@ class OnboardReplanner:
     def route_blocked(self) -> bool:
         """Whether the route ahead (``clear_start_m`` to ``clear_start_m + blocked_ahead_m`` past
         the progress) passes within the robot radius of a marked or closed cell."""
-        tr = self._tracker
-        lo = tr.progress_m + self.clear_start_m
-        hi = min(lo + (self.blocked_ahead_m or 0.0), float(tr.arc_m[-1]))
-        if hi <= lo or not (self._marks.any() or self._blocked.any()):
+        if not (self._marks.any() or self._blocked.any()):
             return False
-        s = np.arange(lo, hi, self._grid.resolution / 2)
-        xy = np.stack([np.interp(s, tr.arc_m, tr.points[:, 0]), np.interp(s, tr.arc_m, tr.points[:, 1])], axis=-1)
-        row, col = self._grid.world_to_cell(xy)
-        inside = (row >= 0) & (row < self._grid.shape[0]) & (col >= 0) & (col < self._grid.shape[1])
-        row, col = row[inside], col[inside]
+        row, col = self._route_cells(self.blocked_ahead_m or 0.0)
         if not len(row):
             return False
         k = int(np.ceil(self._robot_radius / self._grid.resolution))
@@ -385,18 +378,23 @@ class OnboardReplanner:
     def _block_ahead(self) -> None:
         """Close the current route from ``clear_start_m`` to ``clear_start_m + block_len_m`` past
         the robot's progress along it: its points every half cell, each cell and its 8 neighbours."""
-        tr = self._tracker
-        arc = tr.arc_m
-        lo = tr.progress_m + self.clear_start_m
-        s = np.arange(lo, min(lo + self.block_len_m, arc[-1]), self._grid.resolution / 2)
-        if not len(s):
+        row, col = self._route_cells(self.block_len_m)
+        if not len(row):
             return
-        xy = np.stack([np.interp(s, arc, tr.points[:, 0]), np.interp(s, arc, tr.points[:, 1])], axis=-1)
+        line = np.zeros(self._grid.shape, dtype=np.uint8)
+        line[row, col] = 1
+        self._blocked |= cv2.dilate(line, np.ones((3, 3), np.uint8)).astype(bool)
+
+    def _route_cells(self, length_m: float) -> tuple[np.ndarray, np.ndarray]:
+        """The cells (on the grid) of the current route from ``clear_start_m`` to ``clear_start_m +
+        length_m`` past the robot's progress along it (to its end at most), a point every half cell."""
+        tr = self._tracker
+        lo = tr.progress_m + self.clear_start_m
+        s = np.arange(lo, min(lo + length_m, float(tr.arc_m[-1])), self._grid.resolution / 2)
+        xy = np.stack([np.interp(s, tr.arc_m, tr.points[:, 0]), np.interp(s, tr.arc_m, tr.points[:, 1])], axis=-1)
         row, col = self._grid.world_to_cell(xy)
         inside = (row >= 0) & (row < self._grid.shape[0]) & (col >= 0) & (col < self._grid.shape[1])
-        line = np.zeros(self._grid.shape, dtype=np.uint8)
-        line[row[inside], col[inside]] = 1
-        self._blocked |= cv2.dilate(line, np.ones((3, 3), np.uint8)).astype(bool)
+        return row[inside], col[inside]
 
     def _follow(self, seg: Segmentation, t_s: float | None = None) -> None:
         """Judge progress on ``seg`` from sim time ``t_s`` on (None: from the next observation)."""
