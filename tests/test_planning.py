@@ -9,7 +9,7 @@ from shapely.ops import unary_union
 
 from odg.errors import PlanningError
 from odg.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
-from odg.planning.global_planner import PlannedPath, plan_path, shortest_path_length
+from odg.planning.global_planner import PlannedPath, footprint_cleared, inflated_costmap, plan_path, shortest_path_length
 from odg.planning.segment import Segmentation, rdp_indices, segment_headings, segment_path
 from odg.planning.waypoints import ActiveWaypointTracker, body_direction
 
@@ -143,6 +143,33 @@ def test_unknown_lethal_switch_and_start_clearing():
         plan_path(robot_blob, (1.0, 1.0), (8.0, 1.0), robot_radius=R)
     p = plan_path(robot_blob, (1.0, 1.0), (8.0, 1.0), clear_start_radius=0.3, robot_radius=R)
     np.testing.assert_array_equal(p.points[0], (1.0, 1.0))
+
+
+def test_footprint_clearing_frees_exactly_the_cells_that_make_the_start_lethal():
+    """A sensed cell under the robot's margin at the start (randobs seed 7's draws: 0.09 m < r)
+    is cleared by the costmap's own lethal test; a start already clear plans cell for cell as
+    before; a true obstacle farther out, or at the goal, still counts."""
+    g = room_grid([(4.5, 0.0, 4.7, 3.0)])
+    before = plan_path(g, (1.0, 1.0), (8.0, 1.0), robot_radius=R)
+    assert footprint_cleared(g, (1.0, 1.0), R) is g
+    after = plan_path(g, (1.0, 1.0), (8.0, 1.0), robot_radius=R, clear_footprint=True)
+    np.testing.assert_array_equal(before.points, after.points)
+    noisy = g.grid.copy()
+    r, c = g.world_to_cell(np.array([1.09, 1.0]))  # one noise cell 0.09 m from the start
+    noisy[r, c] = OCCUPIED
+    far_r, far_c = g.world_to_cell(np.array([1.0, 1.5]))  # one 0.5 m away: outside the margin
+    noisy[far_r, far_c] = OCCUPIED
+    ng = OccupancyGrid(noisy, g.origin_xy, g.resolution)
+    with pytest.raises(PlanningError, match="start .* inside an obstacle or its robot margin"):
+        plan_path(ng, (1.0, 1.0), (8.0, 1.0), robot_radius=R)
+    cleared = footprint_cleared(ng, (1.0, 1.0), R)
+    changed = np.argwhere(cleared.grid != ng.grid)
+    assert changed.tolist() == [[int(r), int(c)]] and cleared.grid[far_r, far_c] == OCCUPIED
+    assert np.isfinite(inflated_costmap(cleared, R).cost[g.world_to_cell(np.array([1.0, 1.0]))])
+    p = plan_path(ng, (1.0, 1.0), (8.0, 1.0), robot_radius=R, clear_footprint=True)
+    np.testing.assert_array_equal(p.points[0], (1.0, 1.0))
+    with pytest.raises(PlanningError, match="goal"):  # only the start is the robot's
+        plan_path(ng, (8.0, 1.0), (1.0, 1.0), robot_radius=R, clear_footprint=True)
 
 
 # ----------------------------------------------------------------------------- shortest path

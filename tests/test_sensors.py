@@ -220,3 +220,19 @@ def test_sensor_error_changes_the_robots_map_and_plan_not_the_world():
     assert all(np.array_equal(a, b) for a, b in zip(ideal.planned, real.planned))
     assert not np.array_equal(ideal.grid.grid, real.grid.grid)  # the robot's map is the sensed one
     assert ideal.shortest_path_m == real.shortest_path_m
+
+
+def test_a_noise_cell_under_the_robot_at_the_start_does_not_void_the_episode():
+    """randobs seed 7's draws put a sensed cell 0.09 m from path 2's start, inside the robot's
+    margin: the sensed plan clears exactly that footprint (the true scene shows the start free)
+    and the episode runs instead of failing at the map stage."""
+    from odg.factory import build_parts
+    from odg.planning.global_planner import footprint_cleared
+
+    cfg = _cfg("method=odg_full", "env=randobs", "sensors=realistic", "seed=7")
+    scene = build_parts(cfg).scene(2, episode_seed=7)
+    scene.world.close()
+    start = scene.layout.path(2).start[:2]
+    radius = cfg.robot.radius
+    assert footprint_cleared(scene.grid, start, radius) is not scene.grid  # the map itself keeps the cell
+    assert np.allclose(scene.segmentation.points[0], start)

@@ -186,7 +186,10 @@ def prepare_scene(
         if not sens.ideal:
             p = layout.path(path_index)
             try:
-                own = planner(grid, p.start[:2], p.goal).points
+                # The true scene has shown the start free (above) and the robot stands on it: a
+                # sensed cell that puts it inside its margin is sensor error (Nav2's footprint
+                # clearing). A map on which the start is clear plans as before, cell for cell.
+                own = planner(grid, p.start[:2], p.goal, clear_footprint=True).points
             except PlanningError as e:
                 raise PlanningError(f"{layout.source}: path {path_index} on the sensed map: {e}") from None
         tm["planning_s"] = time.perf_counter() - t1

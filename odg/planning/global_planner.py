@@ -34,7 +34,7 @@ from scipy.ndimage import distance_transform_edt
 from skimage.graph import MCP_Geometric
 
 from odg.errors import PlanningError
-from odg.mapping.grid import OCCUPIED, UNKNOWN, OccupancyGrid
+from odg.mapping.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
 
 _CHUNK = 64  # candidate shortcut ends tested per vectorised batch
 _TOL = 1e-9
@@ -193,6 +193,27 @@ def _nearest_is_occupied(grid: OccupancyGrid, rc: tuple[int, int], radius_m: flo
     return bool((d - grid.resolution / 2 <= radius_m + 1e-9).any())
 
 
+def footprint_cleared(grid: OccupancyGrid, start_xy, robot_radius: float, unknown_is_lethal: bool = True) -> OccupancyGrid:
+    """``grid`` with FREE where a lethal-source cell (OCCUPIED, and UNKNOWN when
+    ``unknown_is_lethal``) would put ``start_xy`` inside its robot margin, by the costmap's own
+    test from the start's cell (centre distance < radius + half a cell): the robot stands there,
+    so on a map sensed with error such a cell is the error (Nav2's footprint clearing). A grid on
+    which the start is already clear comes back as it is (the same object)."""
+    r, c = grid.world_to_cell(np.asarray(start_xy, dtype=np.float64)[:2])
+    k = int(np.ceil(robot_radius / grid.resolution)) + 1
+    r0, c0 = max(0, int(r) - k), max(0, int(c) - k)
+    win = grid.grid[r0:int(r) + k + 1, c0:int(c) + k + 1]
+    source = (win == OCCUPIED) | ((win == UNKNOWN) if unknown_is_lethal else False)
+    rr, cc = np.indices(win.shape)
+    d = np.hypot(rr + r0 - int(r), cc + c0 - int(c))
+    hit = source & ((d - 0.5) * grid.resolution < robot_radius)  # inflated_costmap's lethal test
+    if not hit.any():
+        return grid
+    out = grid.grid.copy()
+    out[r0:r0 + win.shape[0], c0:c0 + win.shape[1]][hit] = FREE
+    return OccupancyGrid(out, grid.origin_xy, grid.resolution)
+
+
 def plan_path(
     grid: OccupancyGrid,
     start_xy,
@@ -203,11 +224,14 @@ def plan_path(
     inflation_weight: float = 4.0,
     unknown_is_lethal: bool = True,
     clear_start_radius: float = 0.0,
+    clear_footprint: bool = False,
 ) -> PlannedPath:
     """Minimum-cost collision-free path from ``start_xy`` to ``goal_xy`` on ``grid`` (§3.1).
 
     ``clear_start_radius`` (m) marks cells within that distance of the start FREE before costing
-    (for an overhead frame that shows the robot itself). Raises :class:`PlanningError` when start
+    (for an overhead frame that shows the robot itself); ``clear_footprint`` clears exactly the
+    cells that would make the start lethal (:func:`footprint_cleared`; for a map sensed with
+    error, once the true scene has shown the start free). Raises :class:`PlanningError` when start
     or goal is outside the map or in a lethal cell, or when the goal is unreachable.
     """
     start = np.asarray(start_xy, dtype=np.float64)[:2]
@@ -223,6 +247,8 @@ def plan_path(
         cells = grid.cell_to_world(*np.indices(grid.shape))
         near = np.hypot(*(cells - start).transpose(2, 0, 1)) <= clear_start_radius
         grid = OccupancyGrid(np.where(near, 0, grid.grid), grid.origin_xy, grid.resolution)
+    if clear_footprint:
+        grid = footprint_cleared(grid, start, robot_radius, unknown_is_lethal)
     cm = inflated_costmap(grid, robot_radius, inflation_radius, cost_scaling, inflation_weight,
                           unknown_is_lethal)
     rc = {}
