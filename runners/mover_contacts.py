@@ -24,7 +24,7 @@ def summary_markdown(records: list[dict]) -> str:
     """``mover_contacts.md``: one row per method with movers in its episodes."""
     import numpy as np
 
-    from odg.analysis.mover_contacts import CAUSES, breakdown
+    from odg.analysis.mover_contacts import CAUSES, STOPPED_MPS, breakdown
     from odg.labels import ordered_methods
 
     by_method = defaultdict(list)
@@ -33,9 +33,10 @@ def summary_markdown(records: list[dict]) -> str:
             by_method[r["method"]].append(r)
     lines = ["## Contacts with people (contact onsets; one cause each)", "",
              "| method | episodes | with a contact | contacts | " + " | ".join(CAUSES)
-             + " | never_seen, in view earlier | in view earlier, top past tall_m | from side or rear "
-             "| hidden at onset | caution in window | robot speed at onset [m/s] (median) |",
-             "|" + "---|" * (len(CAUSES) + 10)]
+             + " | never_seen, in view earlier | never_seen, predicted in window | in view earlier, top past tall_m "
+             "| from side or rear | hidden at onset | caution in window | robot stopped at onset "
+             "| robot speed at onset [m/s] (median) |",
+             "|" + "---|" * (len(CAUSES) + 12)]
     for m in ordered_methods(list(by_method)):
         rs = by_method[m]
         counts, cases = breakdown(rs)
@@ -44,11 +45,14 @@ def summary_markdown(records: list[dict]) -> str:
         caution = sum(logged) if logged else "–"  # no caution log: the method has no caution, or an archive
         talls = [c.tall_before_window for c in cases if c.tall_before_window is not None]
         tall = sum(talls) if talls else "–"  # the method has no tall_m
+        hidden = [c for c in cases if c.cause == "never_seen"]
+        predicted = "–" if any(c.tracked is None for c in hidden) else sum(any(c.tracked) for c in hidden)
+        stopped = sum(c.robot_speed_mps < STOPPED_MPS for c in cases)
         lines.append(f"| {m} | {len(rs)} | {sum(1 for r in rs if r.get('moving_collisions'))} | {len(cases)} | "
                      + " | ".join(str(counts[c]) for c in CAUSES)
-                     + f" | {sum(c.cause == 'never_seen' and c.seen_before_window for c in cases)} | {tall}"
-                     f" | {sum(c.from_side_or_rear for c in cases)} | {sum(c.hidden_at_onset for c in cases)} "
-                     f"| {caution} | {speed:.2f} |")
+                     + f" | {sum(c.cause == 'never_seen' and c.seen_before_window for c in cases)} | {predicted}"
+                     f" | {tall} | {sum(c.from_side_or_rear for c in cases)} | {sum(c.hidden_at_onset for c in cases)} "
+                     f"| {caution} | {stopped} | {speed:.2f} |")
     lines += ["", "In view: the mover's disc inside the onboard camera's frustum, beyond the depth gate and "
               "inside the BEV grid, at some step of the 8 before the onset (from the true pose and the "
               "mover's schedule in the record). Tracked: a confirmed track of the method's tracker within "
@@ -57,8 +61,10 @@ def summary_markdown(records: list[dict]) -> str:
               "speed cap on at some step of the 8 (the per-step log). Top past tall_m: in view earlier from far "
               "enough that the image's upper edge at the person's near surface reached the method's "
               "mapper.bev.tall_m (the BEV could list it as tall). In view earlier: in view at "
-              "some step between the episode's start and those 8 (a person seen, who then left the view). Robot speed: its true "
-              "speed over the step before. Causes and flags: odg/analysis/mover_contacts.py."]
+              "some step between the episode's start and those 8 (a person seen, who then left the view). Predicted in "
+              "window: a confirmed track near the mover at some step of the 8 while it was out of view (the "
+              "tracker predicting it; the per-step log, '–' without one). Robot speed: its true "
+              "speed over the step before; stopped: below 0.05 m/s. Causes and flags: odg/analysis/mover_contacts.py."]
     return "\n".join(lines) + "\n"
 
 

@@ -103,3 +103,27 @@ def test_breakdown_counts_every_cause():
     counts, cases = breakdown([_record(beside), _record(ahead), {"contacts": []}])
     assert list(counts) == list(CAUSES) and len(cases) == 2
     assert counts["never_seen"] == 1 and counts["seen_no_tracker"] == 1 and sum(counts.values()) == 2
+
+
+def test_a_person_predicted_out_of_view_is_counted_beside_never_seen():
+    """A person walking into the flank of a robot that stood still, the tracker holding them while
+    hidden: never_seen by the view, predicted in the window, the robot stopped at the onset."""
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location("mc", Path(__file__).parents[1] / "runners" / "mover_contacts.py")
+    runner = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(runner)
+    beside = _mover((0.0, 2.0), (0.0, 0.3), speed=0.5)
+    held = {"movers": [[mover_position(beside, k * DT).tolist()] for k in range(10)]}
+    stood = _record(beside, v=0.0, config=TRACKER, log=held)
+    (case,) = classify(stood)
+    assert case.cause == "never_seen" and all(case.tracked) and case.robot_speed_mps == 0.0
+    row = next(line for line in runner.summary_markdown([stood]).splitlines() if line.startswith("| m |"))
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    header = next(line for line in runner.summary_markdown([stood]).splitlines() if line.startswith("| method"))
+    col = dict(zip([c.strip() for c in header.strip("|").split("|")], cells))
+    assert col["never_seen, predicted in window"] == "1" and col["robot stopped at onset"] == "1"
+    nolog = _record(beside, v=0.0, config=TRACKER)  # an archive: no per-step log
+    row = next(line for line in runner.summary_markdown([nolog]).splitlines() if line.startswith("| m |"))
+    assert dict(zip(col, [c.strip() for c in row.strip("|").split("|")]))["never_seen, predicted in window"] == "–"

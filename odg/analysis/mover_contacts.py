@@ -36,7 +36,10 @@ earlier, standing or walking, who then left the view) and ``caution_in_window`` 
 log's ``caution``, odg_people's speed cap beside a hidden tall obstacle, on at some step of the
 window; None without that log) and ``tall_before_window`` (seen earlier from far enough that the
 camera's upper edge, at the person's near surface, reached the method's ``mapper.bev.tall_m``:
-the BEV could list the person as tall; None for a method without ``tall_m``).
+the BEV could list the person as tall; None for a method without ``tall_m``). ``tracked`` is
+taken at every step of the window, in view or not: a ``never_seen`` contact with a track near it
+was predicted by the tracker while hidden (``runners/mover_contacts.py`` counts those, and the
+contacts with the robot standing, below ``STOPPED_MPS``).
 """
 
 from __future__ import annotations
@@ -73,6 +76,9 @@ def disc(centre: np.ndarray, radius: float, n: int = 16) -> np.ndarray:
     return np.asarray(centre)[None, :] + radius * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
 
 
+STOPPED_MPS = 0.05  # a robot slower than this over the step before the onset stood still
+
+
 @dataclass
 class MoverContact:
     episode: str
@@ -94,7 +100,7 @@ class MoverContact:
         return dict(self.__dict__)
 
 
-def classify(record: dict, window: int = 8, track_tol_m: float = 0.5, stopped_mps: float = 0.05) -> list[MoverContact]:
+def classify(record: dict, window: int = 8, track_tol_m: float = 0.5, stopped_mps: float = STOPPED_MPS) -> list[MoverContact]:
     """One :class:`MoverContact` per onset of a contact with a mover in ``record`` (a record from a
     sweep dir or an archive: without the per-step log, ``tracked`` is None)."""
     events = [e for e in record.get("contacts", []) if e.get("kind") == KIND]
