@@ -10,6 +10,12 @@
 #   python run.py -m +sweep=people_ahead env=procgen_dynamic 'env.seed=range(0,30)' seed=0 sweep_name=people_ahead_procgen_dynamic hydra/launcher=joblib hydra.launcher.n_jobs=2
 #   python run.py -m +sweep=people_ahead env=procgen 'env.seed=range(0,30)' seed=0 sweep_name=people_ahead_procgen hydra/launcher=joblib hydra.launcher.n_jobs=2
 #   python run.py -m +sweep=people_ahead sensors=realistic env=randobs sweep_name=people_ahead_randobs_realistic hydra/launcher=joblib hydra.launcher.n_jobs=2
+# under sensors=realistic, the sensed plan clearing a noise cell under the robot at the start, dead reckoning
+# and localizer=map (kept for this method by +sweep=localizer_ahead_val):
+#   python run.py -m +sweep=people_ahead sensors=realistic env=randobs sweep_name=people_ahead_randobs_realistic_fp hydra/launcher=joblib hydra.launcher.n_jobs=2
+#   python run.py -m +sweep=people_ahead sensors=realistic env=randobs localizer=map sweep_name=people_ahead_localizer_randobs hydra/launcher=joblib hydra.launcher.n_jobs=2
+#   python run.py -m +sweep=people_ahead sensors=realistic env=procgen 'env.seed=range(0,30)' seed=0 localizer=map sweep_name=people_ahead_localizer_procgen hydra/launcher=joblib hydra.launcher.n_jobs=2
+#   python run.py -m +sweep=people_ahead sensors=realistic env=procgen 'env.seed=range(0,30)' seed=0 sweep_name=people_ahead_procgen_realistic hydra/launcher=joblib hydra.launcher.n_jobs=2
 #   python run.py -m +sweep=barn_people method=odg_people_ahead sweep_name=people_ahead_barn hydra/launcher=joblib hydra.launcher.n_jobs=2
 sweep_name: people_ahead
 hydra:
