@@ -265,6 +265,7 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
               extra=("--key", "replanner.blocked_ahead_m", "--key", "memory.movers.max_age_s", "--methods", "odg_people",
                      "--reference", "none,3.0"), also=("tracker_val",)),
     Aggregate("blocked_val", "mover_contacts", ("mover_contacts.md",)),
+    Aggregate("localizer_ahead_val", "variant_table", ("variant_table.md",), extra=("--key", "localizer._target_")),
     Aggregate("caution_drift", "variant_table", ("variant_table.md",),  # beside the same episodes' shipped runs
               extra=("--key", "localizer._target_", "--key", "memory.hidden_max_m", "--key", "memory.structure_m",
                      "--methods", "odg_people", "--compared-only"), also=("realistic_people/tracker_1s", "localizer")),
