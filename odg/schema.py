@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import difflib
 import fnmatch
+import functools
 import math
 import operator
 import re
@@ -385,6 +386,7 @@ def parse_rule(pattern: str, spec: str, unit: str = "") -> Rule:
 _RULES: list[Rule] = [parse_rule(*r) for r in RULES]
 
 
+@functools.lru_cache(maxsize=4096)  # the rules are fixed at import; a check looks up ~150 keys against ~100 patterns
 def rule_for(key: str) -> Rule:
     """The first rule whose pattern matches the dotted ``key`` (the generic one at worst)."""
     for r in _RULES:
