@@ -210,6 +210,11 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
     Tables("people_ahead/procgen", ("--ci", "--reference", "odg_people_ahead"), also=("people_procgen",)),
     Tables("people_ahead/realistic", ("--ci", "--reference", "odg_people_ahead"),
            also=("randobs_realistic", "realistic_people")),
+    # localizer=map (kept for odg_people_ahead by localizer_ahead_val), beside its own dead-reckoning runs of the
+    # same episodes (localizer/ holds the other methods' runs with it, under two sensor settings: not joined)
+    Tables("people_ahead/realistic_localizer", ("--ci",)),
+    Aggregate("people_ahead/realistic_localizer", "variant_table", ("variant_table.md",),
+              extra=("--key", "localizer._target_", "--methods", "odg_people_ahead"), also=("people_ahead/realistic",)),
     Tables("people_randobs/first", ("--ci", "--reference", "odg_people")),
     Tables("people_procgen/first", ("--ci", "--reference", "odg_people")),
     Tables("people_randobs/tracker_1s", ("--ci", "--reference", "odg_people")),
