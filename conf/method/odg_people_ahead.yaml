@@ -13,6 +13,9 @@
 #   blocked_ahead_m 1.0      A+B SR 119, 22 touching: fails (i)
 #   blocked_ahead_m 2.0      A+B SR 122, 18 touching; C 1.00/0.00, D 0.95/0.00  <- kept (A-D SR 171 of 176)
 #   blocked_ahead_m 3.0      A+B SR 119, 17 touching; C 1.00/0.00 (A-D at most 169)
+# With sensors that err, append localizer=map (checked for this method on val, +sweep=localizer_ahead_val:
+# no SR or CR lost under sensors=realistic or the drive at 2x); under sensors=realistic it keeps SR 0.90,
+# CR 0.03 on randobs and 0.99 / 0.03 on the 30 eval offices (docs/sensors.md).
 defaults:
   - odg_people
   - _self_
