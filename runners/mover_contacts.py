@@ -64,7 +64,7 @@ def summary_markdown(records: list[dict]) -> str:
               "some step between the episode's start and those 8 (a person seen, who then left the view). Predicted in "
               "window: a confirmed track near the mover at some step of the 8 while it was out of view (the "
               "tracker predicting it; the per-step log, '–' without one). Robot speed: its true "
-              "speed over the step before; stopped: below 0.05 m/s. Causes and flags: odg/analysis/mover_contacts.py."]
+              f"speed over the step before; stopped: below {STOPPED_MPS} m/s. Causes and flags: odg/analysis/mover_contacts.py."]
     return "\n".join(lines) + "\n"
 
 

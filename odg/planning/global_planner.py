@@ -181,16 +181,21 @@ def _fmt(xy) -> str:
 
 
 # --------------------------------------------------------------------------- public API
-def _nearest_is_occupied(grid: OccupancyGrid, rc: tuple[int, int], radius_m: float) -> bool:
-    """Whether an OCCUPIED cell lies within ``radius_m`` of cell ``rc`` (for error wording)."""
+def _near_window(grid: OccupancyGrid, rc: tuple[int, int], radius_m: float) -> tuple[slice, slice, np.ndarray]:
+    """The (rows, cols) window of ``grid`` around cell ``rc`` holding every cell within
+    ``radius_m`` of it, and each window cell's clearance from ``rc`` as :func:`inflated_costmap`
+    measures it (centre-to-centre distance less half a cell, m)."""
     k = int(np.ceil(radius_m / grid.resolution)) + 1
     r0, c0 = max(0, rc[0] - k), max(0, rc[1] - k)
-    win = grid.grid[r0:rc[0] + k + 1, c0:rc[1] + k + 1]
-    rr, cc = np.nonzero(win == OCCUPIED)
-    if len(rr) == 0:
-        return False
-    d = np.hypot(rr + r0 - rc[0], cc + c0 - rc[1]) * grid.resolution
-    return bool((d - grid.resolution / 2 <= radius_m + 1e-9).any())
+    rows, cols = slice(r0, rc[0] + k + 1), slice(c0, rc[1] + k + 1)
+    rr, cc = np.indices(grid.grid[rows, cols].shape)
+    return rows, cols, (np.hypot(rr + r0 - rc[0], cc + c0 - rc[1]) - 0.5) * grid.resolution
+
+
+def _nearest_is_occupied(grid: OccupancyGrid, rc: tuple[int, int], radius_m: float) -> bool:
+    """Whether an OCCUPIED cell lies within ``radius_m`` of cell ``rc`` (for error wording)."""
+    rows, cols, d = _near_window(grid, rc, radius_m)
+    return bool(((grid.grid[rows, cols] == OCCUPIED) & (d <= radius_m + 1e-9)).any())
 
 
 def footprint_cleared(grid: OccupancyGrid, start_xy, robot_radius: float, unknown_is_lethal: bool = True) -> OccupancyGrid:
@@ -200,17 +205,14 @@ def footprint_cleared(grid: OccupancyGrid, start_xy, robot_radius: float, unknow
     so on a map sensed with error such a cell is the error (Nav2's footprint clearing). A grid on
     which the start is already clear comes back as it is (the same object)."""
     r, c = grid.world_to_cell(np.asarray(start_xy, dtype=np.float64)[:2])
-    k = int(np.ceil(robot_radius / grid.resolution)) + 1
-    r0, c0 = max(0, int(r) - k), max(0, int(c) - k)
-    win = grid.grid[r0:int(r) + k + 1, c0:int(c) + k + 1]
+    rows, cols, d = _near_window(grid, (int(r), int(c)), robot_radius)
+    win = grid.grid[rows, cols]
     source = (win == OCCUPIED) | ((win == UNKNOWN) if unknown_is_lethal else False)
-    rr, cc = np.indices(win.shape)
-    d = np.hypot(rr + r0 - int(r), cc + c0 - int(c))
-    hit = source & ((d - 0.5) * grid.resolution < robot_radius)  # inflated_costmap's lethal test
+    hit = source & (d < robot_radius)  # inflated_costmap's lethal test
     if not hit.any():
         return grid
     out = grid.grid.copy()
-    out[r0:r0 + win.shape[0], c0:c0 + win.shape[1]][hit] = FREE
+    out[rows, cols][hit] = FREE
     return OccupancyGrid(out, grid.origin_xy, grid.resolution)
 
 
