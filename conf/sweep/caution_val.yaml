@@ -2,7 +2,7 @@
 # odg_people_ahead's caution for every remembered obstacle off the overhead map, not only those seen
 # tall (mapper.bev.tall_m null: odg/mapping/obstacle_memory.py's candidates are then every hidden
 # remembered obstacle). The counted cause it answers (docs/safety.md, "The offices with a person,
-# still missed, counted"): of the 19 val runs touching the person (A + B below, shipped lookahead),
+# still missed, counted"): of the 19 val contacts with the person (18 runs; A + B below, the shipped lookahead),
 # 13 had the robot at full speed with no caution in the 2 s before and no track; the eval count is
 # the same (9 of 14). A person first seen within ~2 m is never tall to the onboard camera (its upper
 # edge stays below tall_m = 0.9 m there), so the tall rule never marks them; a probe on six of those
@@ -14,7 +14,7 @@
 #   python run.py -m +sweep=caution_val env=procgen_val seed=0 sweep_name=caution_val_static hydra/launcher=joblib hydra.launcher.n_jobs=2        # C: 30 val routes, no person
 #   python run.py -m +sweep=caution_val env=procgen_val_corner path=2,3 seed=0 sweep_name=caution_val_corner hydra/launcher=joblib hydra.launcher.n_jobs=2   # D: 20 corner val routes, no person
 # Rule, fixed before the run (the issue's people target, on val): a variant passes if (i) with a
-# person, pooled over A and B (126; odg_people_ahead 19 runs touching the person, SR 122), the runs
+# person, pooled over A and B (126; odg_people_ahead 18 runs touching the person, SR 122), the runs
 # touching the person are at most 6 (<= 0.05) and SR on each of A and B is >= 0.90; and (ii)
 # without a person, C and D keep SR >= 0.95 and CR <= 0.05. Of the variants that pass, the fewest
 # runs touching the person, then the higher SR over A-D, is kept as a new row and run on the
