@@ -279,6 +279,8 @@ BUILDS: tuple[Tables | Compare | Aggregate, ...] = (
                      "--reference", "none,3.0"), also=("tracker_val",)),
     Aggregate("blocked_val", "mover_contacts", ("mover_contacts.md",)),
     Aggregate("localizer_ahead_val", "variant_table", ("variant_table.md",), extra=("--key", "localizer._target_")),
+    Aggregate("caution_val", "variant_table", ("variant_table.md",),  # beside the same val episodes' shipped runs
+              extra=("--key", "mapper.bev.tall_m", "--key", "execution.caution_v", "--reference", "0.9,0.1")),
     Aggregate("caution_drift", "variant_table", ("variant_table.md",),  # beside the same episodes' shipped runs
               extra=("--key", "localizer._target_", "--key", "memory.hidden_max_m", "--key", "memory.structure_m",
                      "--methods", "odg_people", "--compared-only"), also=("realistic_people/tracker_1s", "localizer")),

@@ -16,6 +16,9 @@
 # With sensors that err, append localizer=map (checked for this method on val, +sweep=localizer_ahead_val:
 # no SR or CR lost under sensors=realistic or the drive at 2x); under sensors=realistic it keeps SR 0.90,
 # CR 0.03 on randobs and 0.99 / 0.03 on the 30 eval offices (docs/sensors.md).
+# Tried on val, not kept (+sweep=caution_val; docs/results/caution_val/): mapper.bev.tall_m null, the caution
+# for every hidden off-map obstacle, not only those seen tall: on the 72 people val routes SR 0.99 -> 0.71 at
+# caution_v 0.1 (runs touching the person 10 -> 9) and 25 touching at 0.2 (the crossing is timed to the capped speed).
 defaults:
   - odg_people
   - _self_
