@@ -108,20 +108,18 @@ def test_breakdown_counts_every_cause():
 def test_a_person_predicted_out_of_view_is_counted_beside_never_seen():
     """A person walking into the flank of a robot that stood still, the tracker holding them while
     hidden: never_seen by the view, predicted in the window, the robot stopped at the onset."""
-    import importlib.util
-    from pathlib import Path
+    from conftest import load_runner
 
-    spec = importlib.util.spec_from_file_location("mc", Path(__file__).parents[1] / "runners" / "mover_contacts.py")
-    runner = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(runner)
+    runner = load_runner("mover_contacts")
     beside = _mover((0.0, 2.0), (0.0, 0.3), speed=0.5)
     held = {"movers": [[mover_position(beside, k * DT).tolist()] for k in range(10)]}
     stood = _record(beside, v=0.0, config=TRACKER, log=held)
     (case,) = classify(stood)
     assert case.cause == "never_seen" and all(case.tracked) and case.robot_speed_mps == 0.0
-    row = next(line for line in runner.summary_markdown([stood]).splitlines() if line.startswith("| m |"))
+    lines = runner.summary_markdown([stood]).splitlines()
+    row = next(line for line in lines if line.startswith("| m |"))
     cells = [c.strip() for c in row.strip("|").split("|")]
-    header = next(line for line in runner.summary_markdown([stood]).splitlines() if line.startswith("| method"))
+    header = next(line for line in lines if line.startswith("| method"))
     col = dict(zip([c.strip() for c in header.strip("|").split("|")], cells))
     assert col["never_seen, predicted in window"] == "1" and col["robot stopped at onset"] == "1"
     nolog = _record(beside, v=0.0, config=TRACKER)  # an archive: no per-step log
